@@ -1,0 +1,66 @@
+cmake_minimum_required(VERSION 3.20)
+project(dobtc VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(DOBTC_NATIVE "Compile with -march=native (experiments only; changes nothing numerically)" OFF)
+option(DOBTC_WERROR "Treat warnings as errors (CI)" OFF)
+option(DOBTC_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(DOBTC_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(NLopt 2.7 REQUIRED CONFIG
+  HINTS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/nlopt_cxx)
+find_package(Ceres 2.1 REQUIRED)
+find_package(CLI11 2.1 REQUIRED CONFIG)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(tomlplusplus 3.3 REQUIRED CONFIG)
+find_package(nlohmann_json 3.11 REQUIRED CONFIG)
+
+# Warnings live on an interface target; -Werror only when asked (CI).
+add_library(dobtc_warnings INTERFACE)
+target_compile_options(dobtc_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-psabi
+  $<$<BOOL:${DOBTC_WERROR}>:-Werror>)
+
+# Numerics: no multiply-add contraction, so that the scalar path, the batch path and every
+# ISA clone of the batch kernel (AVX-512 / AVX2 / baseline) give bit-identical rollouts.
+add_library(dobtc_numerics INTERFACE)
+target_compile_options(dobtc_numerics INTERFACE -ffp-contract=off
+  $<$<BOOL:${DOBTC_NATIVE}>:-march=native>)
+
+add_library(dobtc
+  src/atomic_file.cpp
+  src/enums.cpp
+  src/metrics.cpp
+  src/model.cpp
+  src/disturbance.cpp
+  src/gains.cpp
+  src/problem.cpp
+  src/rollout.cpp
+  src/batch.cpp
+)
+target_include_directories(dobtc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(dobtc
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX dobtc_numerics
+  PRIVATE tomlplusplus::tomlplusplus dobtc_warnings)
+
+add_executable(dobtc_cli
+  src/cli/main.cpp
+  src/cli/simulate_command.cpp
+)
+set_target_properties(dobtc_cli PROPERTIES OUTPUT_NAME dobtc)
+target_link_libraries(dobtc_cli PRIVATE dobtc CLI11::CLI11 dobtc_warnings)
+
+if(DOBTC_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(DOBTC_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

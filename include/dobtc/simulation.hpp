@@ -1,0 +1,36 @@
+#pragma once
+/// \file simulation.hpp
+/// The settings of a sampled-data simulation (SPEC 5, problem section [simulation]) and the
+/// fixed part of a closed loop that every rollout of a batch shares.
+
+#include <cmath>
+
+#include "dobtc/controller.hpp"
+#include "dobtc/model.hpp"
+#include "dobtc/quadrature.hpp"
+#include "dobtc/reference.hpp"
+
+namespace dobtc {
+
+struct SimulationOptions {
+  double h = 1e-4;                              ///< sample period [s], > 0
+  double T = 10.0;                              ///< horizon [s], >= h
+  Quadrature quadrature = Quadrature::kSimpson;
+  int window = 1000;                            ///< simpson-window intervals (even)
+  SwitchFunction switch_function = SwitchFunction::kSgn;
+  double phi = 0.01;                            ///< boundary layer [units of zeta], > 0
+
+  /// N = round(T/h) samples, k = 0..N-1.
+  long Steps() const { return std::lround(T / h); }
+  QuadratureRule Rule() const { return {quadrature, window, h}; }
+  SwitchRule Switch() const { return {switch_function, phi}; }
+};
+
+/// Everything of a closed loop that is not a gain or a disturbance.
+struct LoopSetup {
+  ChannelModel model;
+  Reference reference;
+  SimulationOptions sim;
+};
+
+}  // namespace dobtc

@@ -1,0 +1,133 @@
+#include "dobtc/batch.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <map>
+#include <stdexcept>
+
+#include "dobtc/closed_loop.hpp"
+#include "dobtc/pack.hpp"
+#include "dobtc/rollout.hpp"
+
+namespace dobtc {
+namespace {
+
+using LanePack = Pack<kBatchLanes>;
+
+struct BlockInput {
+  GainsT<LanePack> gains;
+  DisturbanceCoefficients<LanePack> dist;
+  int q = 0;
+};
+
+// The hot loop, compiled three times (AVX-512, AVX2, baseline x86-64) and picked at load time
+// by the CPU: the default build is portable yet uses the widest vectors the machine has.
+// Everything it calls is always_inline, so each clone is vectorised for its own ISA.
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(DOBTC_NO_CLONES)
+__attribute__((target_clones("avx512f", "avx2", "default")))
+#endif
+void RunBlock(const LoopSetup& setup, const BlockInput& in, LanePack* ring,
+              MetricsAccumulator<LanePack>* metrics) {
+  RunClosedLoop(setup, in.gains, in.q, in.dist, ring, *metrics);
+}
+
+BlockInput MakeBlock(const std::vector<Gains>& gains, const std::vector<Disturbance>& dists,
+                     const std::vector<BatchLane>& lanes, const std::vector<int>& members) {
+  BlockInput b{};
+  b.q = gains[static_cast<std::size_t>(lanes[static_cast<std::size_t>(members[0])].gains)].Order();
+  for (int i = 0; i < kBatchLanes; ++i) {
+    // Pad a short block with copies of its last lane (their results are discarded).
+    const int member = members[static_cast<std::size_t>(std::min<int>(i, static_cast<int>(members.size()) - 1))];
+    const BatchLane& lane = lanes[static_cast<std::size_t>(member)];
+    const GainsT<double> g = ToKernelGains(gains[static_cast<std::size_t>(lane.gains)]);
+    b.gains.delta1[i] = g.delta1;
+    b.gains.delta2[i] = g.delta2;
+    b.gains.K[i] = g.K;
+    b.gains.L[i] = g.L;
+    for (int j = 0; j <= kMaxObserverOrder; ++j) b.gains.Gamma[j][i] = g.Gamma[j];
+    const DisturbanceCoefficients<double> c =
+        CoefficientsOf(dists[static_cast<std::size_t>(lane.disturbance)]);
+    b.dist.c0[i] = c.c0;
+    b.dist.c1[i] = c.c1;
+    b.dist.c2[i] = c.c2;
+    b.dist.A[i] = c.A;
+    b.dist.f0[i] = c.f0;
+    b.dist.kh[i] = c.kh;
+    b.dist.any_chirp = b.dist.any_chirp || c.any_chirp;
+  }
+  return b;
+}
+
+}  // namespace
+
+std::vector<Metrics> SimulateLanes(const LoopSetup& setup, const std::vector<Gains>& gains,
+                                   const std::vector<Disturbance>& disturbances,
+                                   const std::vector<BatchLane>& lanes,
+                                   const BatchOptions& options) {
+  // Validate everything before the parallel region: nothing may throw inside it.
+  for (const Gains& g : gains) ValidateRolloutInputs(setup, g);
+  for (const BatchLane& l : lanes) {
+    if (l.gains < 0 || l.gains >= static_cast<int>(gains.size()) || l.disturbance < 0 ||
+        l.disturbance >= static_cast<int>(disturbances.size()))
+      throw std::invalid_argument("batch lane index out of range");
+  }
+  // Work items: full packs of lanes with equal q, and the few left over as scalar rollouts
+  // (a pack costs about as much as a few scalar rollouts, see the benchmark).
+  constexpr int kMinPackFill = 3;
+  std::map<int, std::vector<int>> by_order;
+  for (int i = 0; i < static_cast<int>(lanes.size()); ++i)
+    by_order[gains[static_cast<std::size_t>(lanes[static_cast<std::size_t>(i)].gains)].Order()]
+        .push_back(i);
+  std::vector<std::vector<int>> items;
+  for (auto& [q, members] : by_order) {
+    (void)q;
+    std::size_t pos = 0;
+    while (pos < members.size()) {
+      const std::size_t n = std::min<std::size_t>(kBatchLanes, members.size() - pos);
+      std::vector<int> item(members.begin() + static_cast<long>(pos),
+                            members.begin() + static_cast<long>(pos + n));
+      if (options.force_scalar || static_cast<int>(n) < kMinPackFill) {
+        for (int m : item) items.push_back({m});
+      } else {
+        items.push_back(std::move(item));
+      }
+      pos += n;
+    }
+  }
+
+  std::vector<Metrics> out(lanes.size());
+  const int ring_size = setup.sim.Rule().RingSize();
+  const int n_items = static_cast<int>(items.size());
+  const int threads = std::max(1, options.threads);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+  for (int it = 0; it < n_items; ++it) {
+    const std::vector<int>& members = items[static_cast<std::size_t>(it)];
+    if (members.size() == 1) {
+      const BatchLane& l = lanes[static_cast<std::size_t>(members[0])];
+      out[static_cast<std::size_t>(members[0])] =
+          SimulateRollout(setup, gains[static_cast<std::size_t>(l.gains)],
+                          disturbances[static_cast<std::size_t>(l.disturbance)]);
+      continue;
+    }
+    const BlockInput in = MakeBlock(gains, disturbances, lanes, members);
+    std::vector<LanePack> ring(static_cast<std::size_t>(in.q * ring_size));
+    MetricsAccumulator<LanePack> metrics(setup.sim);
+    RunBlock(setup, in, ring.empty() ? nullptr : ring.data(), &metrics);
+    for (std::size_t i = 0; i < members.size(); ++i)
+      out[static_cast<std::size_t>(members[i])] = metrics.Result(static_cast<int>(i));
+  }
+  return out;
+}
+
+std::vector<Metrics> SimulateBatch(const LoopSetup& setup, const std::vector<Gains>& gains,
+                                   const std::vector<Disturbance>& disturbances,
+                                   const BatchOptions& options) {
+  std::vector<BatchLane> lanes;
+  lanes.reserve(gains.size() * disturbances.size());
+  for (int g = 0; g < static_cast<int>(gains.size()); ++g)
+    for (int s = 0; s < static_cast<int>(disturbances.size()); ++s) lanes.push_back({g, s});
+  return SimulateLanes(setup, gains, disturbances, lanes, options);
+}
+
+}  // namespace dobtc

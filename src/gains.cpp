@@ -1,0 +1,82 @@
+#include "dobtc/gains.hpp"
+
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "dobtc/errors.hpp"
+
+namespace dobtc {
+
+GainsT<double> ToKernelGains(const Gains& g) {
+  if (g.Gamma.empty() || g.Order() > kMaxObserverOrder)
+    throw std::invalid_argument("Gamma must have 1.." + std::to_string(kMaxObserverOrder + 1) +
+                                " entries (observer order q = 0.." +
+                                std::to_string(kMaxObserverOrder) + ")");
+  GainsT<double> k{};
+  k.delta1 = g.delta1;
+  k.delta2 = g.delta2;
+  k.K = g.K;
+  k.L = g.L;
+  for (int j = 0; j <= kMaxObserverOrder; ++j)
+    k.Gamma[j] = j <= g.Order() ? g.Gamma[static_cast<std::size_t>(j)] : 0.0;
+  return k;
+}
+
+nlohmann::json GainsToJson(const Gains& g) {
+  nlohmann::ordered_json j;
+  j["delta1"] = g.delta1;
+  j["delta2"] = g.delta2;
+  j["K"] = g.K;
+  j["L"] = g.L;
+  j["Gamma"] = g.Gamma;
+  return nlohmann::json(j);
+}
+
+Gains GainsFromJson(const nlohmann::json& j, const std::string& where) {
+  if (!j.is_object()) throw InputError(where, 0, "", "gains must be a JSON object");
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    const std::string& k = it.key();
+    if (k != "delta1" && k != "delta2" && k != "K" && k != "L" && k != "Gamma")
+      throw InputError(where, 0, k, "unknown key (expected delta1, delta2, K, L, Gamma)");
+  }
+  Gains g;
+  auto number = [&](const char* key, double* out) {
+    if (!j.contains(key)) throw InputError(where, 0, key, "missing");
+    if (!j[key].is_number()) throw InputError(where, 0, key, "must be a number");
+    *out = j[key].get<double>();
+  };
+  number("delta1", &g.delta1);
+  number("delta2", &g.delta2);
+  number("K", &g.K);
+  number("L", &g.L);
+  if (!j.contains("Gamma")) throw InputError(where, 0, "Gamma", "missing");
+  const auto& G = j["Gamma"];
+  if (!G.is_array() || G.empty() || G.size() > static_cast<std::size_t>(kMaxObserverOrder + 1))
+    throw InputError(where, 0, "Gamma",
+                     "must be an array of 1.." + std::to_string(kMaxObserverOrder + 1) +
+                         " numbers (Gamma_0..Gamma_q)");
+  g.Gamma.clear();
+  for (const auto& x : G) {
+    if (!x.is_number()) throw InputError(where, 0, "Gamma", "entries must be numbers");
+    g.Gamma.push_back(x.get<double>());
+  }
+  return g;
+}
+
+Gains LoadGainsFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, 0, "", "cannot open gains file");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(path, 0, "", std::string("invalid JSON: ") + e.what());
+  }
+  return GainsFromJson(j, path);
+}
+
+}  // namespace dobtc
