@@ -40,10 +40,12 @@ add_library(dobtc
   src/model.cpp
   src/disturbance.cpp
   src/gains.cpp
-  src/problem.cpp
   src/rollout.cpp
   src/batch.cpp
 )
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/problem.cpp)
+  target_sources(dobtc PRIVATE src/problem.cpp)
+endif()
 target_include_directories(dobtc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(dobtc

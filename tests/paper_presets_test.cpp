@@ -1,0 +1,43 @@
+// The 32 paper presets (Tables 2-5, sgn and sat columns, K = 25) against the metrics of an
+// independent implementation of SPEC 1-6 (tests/support/paper-presets.json, copied from
+// shared/reference). Tolerances are the reference's own statement: 1e-6 relative with sat;
+// 1e-4 with sgn, whose chattering amplifies rounding differences (1e-2 for tv_per_s).
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "dobtc/batch.hpp"
+#include "support/closed_loop_fixtures.hpp"
+
+namespace dobtc {
+namespace {
+
+TEST(PaperPresets, ReproduceTheIndependentImplementation) {
+  const nlohmann::json ref = testing::LoadPaperPresets();
+  ASSERT_EQ(ref["cases"].size(), 32u);
+  int checked = 0;
+  for (const auto& c : ref["cases"]) {
+    const std::string channel = c["channel"], family = c["family"], sw = c["switch"];
+    const LoopSetup setup = testing::PaperSetup(*ChannelFromString(channel), c["reference"],
+                                                *SwitchFunctionFromString(sw));
+    const auto& g = c["gains"];
+    const Gains gains = testing::MakeGains(g["delta1"], g["delta2"], g["K"], g["L"],
+                                           g["Gamma"].get<std::vector<double>>());
+    const Disturbance d = testing::DisturbanceFromJson(family, c["disturbance"]);
+    const Metrics m = SimulateBatch(setup, {gains}, {d}, BatchOptions{2, false})[0];
+    const std::string what = channel + "-" + family + "-" + sw;
+    ASSERT_FALSE(m.diverged) << what;
+    for (const auto& [name, value] : c["metrics"].items()) {
+      const double expected = value.get<double>();
+      double rel = sw == "sat" ? 1e-6 : 1e-4;
+      if (sw == "sgn" && name == "tv_per_s") rel = 1e-2;
+      EXPECT_NEAR(m.Get(name), expected, rel * std::fabs(expected)) << what << " " << name;
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 32 * 8);
+}
+
+}  // namespace
+}  // namespace dobtc
