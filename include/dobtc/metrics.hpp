@@ -69,17 +69,20 @@ class MetricsAccumulator {
     u_prev_ = s.U;
     zeta_prev_ = s.zeta;
     if (s.k >= ss_from_) ss_ += ae;
-    // Divergence: |xa| > bound or any non-finite value (NaN fails every comparison).
+    // Divergence: |xa| > bound or any non-finite value (NaN fails every comparison). Written
+    // branch-free over the lanes so that it vectorises; the all-dead test runs every 256 steps.
     constexpr double kInf = std::numeric_limits<double>::infinity();
-    bool all_dead = true;
+    const double kd = static_cast<double>(s.k);
     for (int i = 0; i < kLanes; ++i) {
-      const bool ok = Abs(Lanes::Get(s.xa, i)) <= kDivergenceBound &&
-                      Abs(Lanes::Get(s.xb, i)) < kInf && Abs(Lanes::Get(s.U, i)) < kInf &&
-                      Abs(Lanes::Get(s.dhat, i)) < kInf;
+      const bool ok = (Abs(Lanes::Get(s.xa, i)) <= kDivergenceBound) &
+                      (Abs(Lanes::Get(s.xb, i)) < kInf) & (Abs(Lanes::Get(s.U, i)) < kInf) &
+                      (Abs(Lanes::Get(s.dhat, i)) < kInf);
       double& dk = Lanes::At(diverged_step_, i);
-      if (!ok && dk < 0.0) dk = static_cast<double>(s.k);
-      all_dead = all_dead && dk >= 0.0;
+      dk = (!ok & (dk < 0.0)) ? kd : dk;
     }
+    if (kLanes > 1 && (s.k & 255) != 0) return true;  // scalar: stop at once
+    bool all_dead = true;
+    for (int i = 0; i < kLanes; ++i) all_dead = all_dead && Lanes::Get(diverged_step_, i) >= 0.0;
     return !all_dead;
   }
 

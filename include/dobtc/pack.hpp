@@ -13,46 +13,43 @@
 namespace dobtc {
 
 template <int N>
-struct Pack {
-  alignas(64) double v[N];
+struct alignas(64) Pack {  // 64: the AVX-512 clone uses aligned loads; GCC gives the bare vector type only 16 outside it
+  // A GCC vector-extension type: the arithmetic below is SIMD by construction (the compiler
+  // splits it into the widest registers the clone's ISA has), not left to auto-vectorisation.
+  typedef double Vec __attribute__((vector_size(N * sizeof(double))));
+  typedef long long IVec __attribute__((vector_size(N * sizeof(double))));
+  Vec v;
 
   DOBTC_INLINE Pack() = default;
   DOBTC_INLINE Pack(double s) {  // NOLINT: broadcast, as a scalar constant in an equation
-    for (int i = 0; i < N; ++i) v[i] = s;
+    v = Vec{} + s;
   }
-  DOBTC_INLINE double& operator[](int i) { return v[i]; }
-  DOBTC_INLINE double operator[](int i) const { return v[i]; }
+  DOBTC_INLINE static Pack Of(Vec x) {
+    Pack p;
+    p.v = x;
+    return p;
+  }
+  DOBTC_INLINE double& operator[](int i) { return reinterpret_cast<double*>(&v)[i]; }
+  DOBTC_INLINE double operator[](int i) const { return reinterpret_cast<const double*>(&v)[i]; }
 
-#define DOBTC_PACK_COMPOUND(op)                                         \
-  DOBTC_INLINE Pack& operator op##=(const Pack& o) {                    \
-    for (int i = 0; i < N; ++i) v[i] op## = o.v[i];                     \
-    return *this;                                                       \
-  }
-  DOBTC_PACK_COMPOUND(+)
-  DOBTC_PACK_COMPOUND(-)
-  DOBTC_PACK_COMPOUND(*)
-  DOBTC_PACK_COMPOUND(/)
-#undef DOBTC_PACK_COMPOUND
+  DOBTC_INLINE Pack& operator+=(const Pack& o) { v += o.v; return *this; }
+  DOBTC_INLINE Pack& operator-=(const Pack& o) { v -= o.v; return *this; }
+  DOBTC_INLINE Pack& operator*=(const Pack& o) { v *= o.v; return *this; }
+  DOBTC_INLINE Pack& operator/=(const Pack& o) { v /= o.v; return *this; }
 };
 
 #define DOBTC_PACK_BINARY(op)                                                 \
   template <int N>                                                            \
   DOBTC_INLINE Pack<N> operator op(const Pack<N>& a, const Pack<N>& b) {      \
-    Pack<N> r;                                                                \
-    for (int i = 0; i < N; ++i) r.v[i] = a.v[i] op b.v[i];                    \
-    return r;                                                                 \
+    return Pack<N>::Of(a.v op b.v);                                           \
   }                                                                           \
   template <int N>                                                            \
   DOBTC_INLINE Pack<N> operator op(const Pack<N>& a, double b) {              \
-    Pack<N> r;                                                                \
-    for (int i = 0; i < N; ++i) r.v[i] = a.v[i] op b;                         \
-    return r;                                                                 \
+    return Pack<N>::Of(a.v op b);                                             \
   }                                                                           \
   template <int N>                                                            \
   DOBTC_INLINE Pack<N> operator op(double a, const Pack<N>& b) {              \
-    Pack<N> r;                                                                \
-    for (int i = 0; i < N; ++i) r.v[i] = a op b.v[i];                         \
-    return r;                                                                 \
+    return Pack<N>::Of(a op b.v);                                             \
   }
 DOBTC_PACK_BINARY(+)
 DOBTC_PACK_BINARY(-)
@@ -62,45 +59,43 @@ DOBTC_PACK_BINARY(/)
 
 template <int N>
 DOBTC_INLINE Pack<N> operator-(const Pack<N>& a) {
-  Pack<N> r;
-  for (int i = 0; i < N; ++i) r.v[i] = -a.v[i];
-  return r;
+  return Pack<N>::Of(-a.v);
 }
+/// |x| by clearing the sign bit: the same bits as std::fabs.
 template <int N>
 DOBTC_INLINE Pack<N> Abs(const Pack<N>& a) {
-  Pack<N> r;
-  for (int i = 0; i < N; ++i) r.v[i] = std::fabs(a.v[i]);
-  return r;
+  using IVec = typename Pack<N>::IVec;
+  using Vec = typename Pack<N>::Vec;
+  const IVec bits = reinterpret_cast<const IVec&>(a.v) & 0x7fffffffffffffffLL;
+  return Pack<N>::Of(reinterpret_cast<const Vec&>(bits));
 }
 template <int N>
 DOBTC_INLINE Pack<N> Sign(const Pack<N>& a) {
-  Pack<N> r;
-  for (int i = 0; i < N; ++i) r.v[i] = a.v[i] > 0.0 ? 1.0 : (a.v[i] < 0.0 ? -1.0 : 0.0);
-  return r;
+  using Vec = typename Pack<N>::Vec;
+  const Vec one = Vec{} + 1.0, zero = Vec{};
+  return Pack<N>::Of(a.v > 0.0 ? one : (a.v < 0.0 ? -one : zero));
 }
 template <int N>
 DOBTC_INLINE Pack<N> ClampUnit(const Pack<N>& a) {
-  Pack<N> r;
-  for (int i = 0; i < N; ++i) r.v[i] = a.v[i] > 1.0 ? 1.0 : (a.v[i] < -1.0 ? -1.0 : a.v[i]);
-  return r;
+  using Vec = typename Pack<N>::Vec;
+  const Vec one = Vec{} + 1.0;
+  return Pack<N>::Of(a.v > 1.0 ? one : (a.v < -1.0 ? -one : a.v));
 }
 template <int N>
 DOBTC_INLINE Pack<N> Max(const Pack<N>& a, const Pack<N>& b) {
-  Pack<N> r;
-  for (int i = 0; i < N; ++i) r.v[i] = a.v[i] > b.v[i] ? a.v[i] : b.v[i];
-  return r;
+  return Pack<N>::Of(a.v > b.v ? a.v : b.v);
 }
 // Transcendentals go lane by lane through libm, so that each lane equals the scalar path.
 template <int N>
 DOBTC_INLINE Pack<N> Tanh(const Pack<N>& a) {
   Pack<N> r;
-  for (int i = 0; i < N; ++i) r.v[i] = std::tanh(a.v[i]);
+  for (int i = 0; i < N; ++i) r[i] = std::tanh(a[i]);
   return r;
 }
 template <int N>
 DOBTC_INLINE Pack<N> Sin(const Pack<N>& a) {
   Pack<N> r;
-  for (int i = 0; i < N; ++i) r.v[i] = std::sin(a.v[i]);
+  for (int i = 0; i < N; ++i) r[i] = std::sin(a[i]);
   return r;
 }
 
@@ -120,8 +115,8 @@ struct LaneTraits<double> {
 template <int N>
 struct LaneTraits<Pack<N>> {
   static constexpr int kLanes = N;
-  static DOBTC_INLINE double& At(Pack<N>& x, int i) { return x.v[i]; }
-  static DOBTC_INLINE double Get(const Pack<N>& x, int i) { return x.v[i]; }
+  static DOBTC_INLINE double& At(Pack<N>& x, int i) { return x[i]; }
+  static DOBTC_INLINE double Get(const Pack<N>& x, int i) { return x[i]; }
 };
 
 }  // namespace dobtc
