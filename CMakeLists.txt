@@ -36,16 +36,15 @@ target_compile_options(dobtc_numerics INTERFACE -ffp-contract=off
 add_library(dobtc
   src/atomic_file.cpp
   src/enums.cpp
+  src/json_io.cpp
   src/metrics.cpp
   src/model.cpp
   src/disturbance.cpp
   src/gains.cpp
+  src/problem.cpp
   src/rollout.cpp
   src/batch.cpp
 )
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/problem.cpp)
-  target_sources(dobtc PRIVATE src/problem.cpp)
-endif()
 target_include_directories(dobtc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(dobtc
@@ -55,7 +54,12 @@ target_link_libraries(dobtc
 add_executable(dobtc_cli
   src/cli/main.cpp
   src/cli/simulate_command.cpp
+  src/cli/tables.cpp
+  src/cli/check_command.cpp
+  src/cli/tune_command.cpp
+  src/cli/bench_command.cpp
 )
+target_include_directories(dobtc_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 set_target_properties(dobtc_cli PROPERTIES OUTPUT_NAME dobtc)
 target_link_libraries(dobtc_cli PRIVATE dobtc CLI11::CLI11 dobtc_warnings)
 

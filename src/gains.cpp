@@ -26,16 +26,6 @@ GainsT<double> ToKernelGains(const Gains& g) {
   return k;
 }
 
-nlohmann::json GainsToJson(const Gains& g) {
-  nlohmann::ordered_json j;
-  j["delta1"] = g.delta1;
-  j["delta2"] = g.delta2;
-  j["K"] = g.K;
-  j["L"] = g.L;
-  j["Gamma"] = g.Gamma;
-  return nlohmann::json(j);
-}
-
 Gains GainsFromJson(const nlohmann::json& j, const std::string& where) {
   if (!j.is_object()) throw InputError(where, 0, "", "gains must be a JSON object");
   for (auto it = j.begin(); it != j.end(); ++it) {

@@ -20,6 +20,7 @@ double Metrics::Get(const std::string& name) const {
   if (name == "tv_per_s") return tv_per_s;
   if (name == "ss_err") return ss_err;
   if (name == "zeta_crossings") return zeta_crossings;
+  if (name == "xa_max_abs") return xa_max_abs;
   throw std::invalid_argument("unknown metric '" + name + "'");
 }
 

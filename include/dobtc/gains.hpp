@@ -41,7 +41,6 @@ struct GainsT {
 /// 0..kMaxObserverOrder.
 GainsT<double> ToKernelGains(const Gains& g);
 
-nlohmann::json GainsToJson(const Gains& g);
 /// Parses {"delta1", "delta2", "K", "L", "Gamma"}; `where` names the source in messages.
 /// Throws dobtc::InputError on a missing or mistyped key or an unknown key.
 Gains GainsFromJson(const nlohmann::json& j, const std::string& where);

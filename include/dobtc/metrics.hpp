@@ -5,7 +5,8 @@
 ///   est_rms = sqrt(sum (dhat_k - d(t_k))^2 h / T),  effort = sum U_k^2 h,  u_max = max |U_k|,
 ///   tv_per_s = sum_{k>=1} |U_k - U_{k-1}| / T  (chattering),
 ///   ss_err = mean |e_k| over the last max(1, floor(N/10)) samples.
-/// Extra: zeta_crossings = sign changes of the sliding variable (a chattering count).
+/// Extra: zeta_crossings = sign changes of the sliding variable (a chattering count);
+/// xa_max_abs = max |xa_k| (Assumption 3 / check C6 for the roll and pitch channels).
 /// A rollout diverges if any state is non-finite or |xa| > 1e6; it then reports diverged,
 /// the time, and every metric is +inf (its cost is +inf, never a silent number).
 
@@ -26,6 +27,7 @@ struct Metrics {
   double ISE = 0, IAE = 0, ITAE = 0, est_rms = 0, effort = 0, u_max = 0, tv_per_s = 0,
          ss_err = 0;
   double zeta_crossings = 0;
+  double xa_max_abs = 0;
   bool diverged = false;
   double diverged_at = 0;  ///< t_k of the first non-finite / out-of-bound sample [s]
 
@@ -47,7 +49,7 @@ class MetricsAccumulator {
     const long tail = N_ / 10;
     ss_from_ = N_ - (tail > 1 ? tail : 1);
     ise_ = iae_ = itae_ = est2_ = effort_ = umax_ = tv_ = ss_ = u_prev_ = zeta_prev_ =
-        crossings_ = T(0.0);
+        crossings_ = xamax_ = T(0.0);
     diverged_step_ = T(-1.0);
   }
 
@@ -62,6 +64,7 @@ class MetricsAccumulator {
     est2_ += de * de * h_;
     effort_ += s.U * s.U * h_;
     umax_ = Max(umax_, Abs(s.U));
+    xamax_ = Max(xamax_, Abs(s.xa));
     if (s.k >= 1) {
       tv_ += Abs(s.U - u_prev_);
       crossings_ += Abs(Sign(s.zeta) - Sign(zeta_prev_)) * 0.5;
@@ -93,7 +96,7 @@ class MetricsAccumulator {
     if (dk >= 0.0) {
       constexpr double kInf = std::numeric_limits<double>::infinity();
       m.ISE = m.IAE = m.ITAE = m.est_rms = m.effort = m.u_max = m.tv_per_s = m.ss_err =
-          m.zeta_crossings = kInf;
+          m.zeta_crossings = m.xa_max_abs = kInf;
       m.diverged = true;
       m.diverged_at = dk * h_;
       return m;
@@ -107,13 +110,14 @@ class MetricsAccumulator {
     m.tv_per_s = Lanes::Get(tv_, i) / T_;
     m.ss_err = Lanes::Get(ss_, i) / static_cast<double>(N_ - ss_from_);
     m.zeta_crossings = Lanes::Get(crossings_, i);
+    m.xa_max_abs = Lanes::Get(xamax_, i);
     return m;
   }
 
  private:
   double h_, T_;
   long N_, ss_from_;
-  T ise_, iae_, itae_, est2_, effort_, umax_, tv_, ss_, u_prev_, zeta_prev_, crossings_;
+  T ise_, iae_, itae_, est2_, effort_, umax_, tv_, ss_, u_prev_, zeta_prev_, crossings_, xamax_;
   T diverged_step_;  ///< per lane: first bad k, or -1
 };
 

@@ -1,1 +1,65 @@
-int main() { return 0; }
+// dobtc: gain tuning for disturbance-observer-based sliding-mode control of a quadrotor
+// (Ahmed et al., IEEE Access 2020). See README.md and SPEC.md.
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <iostream>
+#include <vector>
+
+#include "cli/commands.hpp"
+#include "dobtc/atomic_file.hpp"
+#include "dobtc/errors.hpp"
+
+namespace dobtc::cli {
+
+void WriteOutput(const std::string& path, const std::string& text) {
+  if (path == "-") {
+    std::cout << text;
+    std::cout.flush();
+  } else {
+    WriteFileAtomically(path, text);
+  }
+}
+
+}  // namespace dobtc::cli
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "dobtc: disturbance-observer-based sliding-mode tracking control of a quadrotor\n"
+      "(Ahmed et al., IEEE Access 2020): simulate, check stability criteria, tune gains,\n"
+      "benchmark. Problems are TOML files (see problems/ and SPEC.md section 8).\n"
+      "Exit status: 0 success, 1 a criterion fails / no feasible point, 2 bad input.",
+      "dobtc"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "dobtc 0.1.0");
+  const std::vector<dobtc::cli::Command> commands{
+      dobtc::cli::AddSimulateCommand(app), dobtc::cli::AddCheckCommand(app),
+      dobtc::cli::AddTuneCommand(app), dobtc::cli::AddBenchCommand(app)};
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "dobtc: " << e.what() << " (see dobtc --help)\n";
+    return 2;
+  }
+  try {
+    for (const auto& c : commands)
+      if (c.app->parsed()) return c.run();
+  } catch (const dobtc::InputError& e) {
+    std::cerr << "dobtc: " << e.what() << "\n";
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "dobtc: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "dobtc: error: " << e.what() << "\n";
+    return 3;
+  }
+  return 2;
+}

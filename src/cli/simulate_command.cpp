@@ -1,0 +1,108 @@
+// dobtc simulate PROBLEM [--gains GAINS.json] [--json OUT|-] [--trajectory OUT.csv] (SPEC 9)
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/commands.hpp"
+#include "cli/tables.hpp"
+#include "dobtc/json_io.hpp"
+#include "dobtc/batch.hpp"
+#include "dobtc/errors.hpp"
+#include "dobtc/problem.hpp"
+#include "dobtc/rollout.hpp"
+
+namespace dobtc::cli {
+namespace {
+
+struct SimulateArgs {
+  std::string problem, gains, json, trajectory;
+  int scenario = 0;
+  long stride = 1;
+  int threads = 2;
+};
+
+std::string TrajectoryCsv(const std::vector<TrajectoryPoint>& traj) {
+  std::string out = "t,r,xa,xb,U,d,dhat,zeta\n";
+  char line[512];
+  for (const auto& p : traj) {
+    std::snprintf(line, sizeof line, "%.10g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", p.t,
+                  p.r, p.xa, p.xb, p.U, p.d, p.dhat, p.zeta);
+    out += line;
+  }
+  return out;
+}
+
+int RunSimulate(const SimulateArgs& a) {
+  const Problem problem = LoadProblem(a.problem);
+  const Gains gains = a.gains.empty() ? problem.baseline : LoadGainsFile(a.gains);
+  const LoopSetup setup = problem.Setup();
+  if (a.scenario < 0 || a.scenario >= static_cast<int>(problem.scenarios.size()))
+    throw InputError("--scenario", 0, "", "must be in 0.." +
+                                              std::to_string(problem.scenarios.size() - 1));
+  const std::vector<Metrics> metrics =
+      SimulateBatch(setup, {gains}, problem.scenarios, BatchOptions{a.threads, false});
+
+  if (!a.trajectory.empty()) {
+    std::vector<TrajectoryPoint> traj;
+    RolloutOptions opt;
+    opt.trajectory = &traj;
+    opt.trajectory_stride = a.stride;
+    SimulateRollout(setup, gains, problem.scenarios[static_cast<std::size_t>(a.scenario)], opt);
+    WriteOutput(a.trajectory, TrajectoryCsv(traj));
+  }
+
+  nlohmann::ordered_json j;
+  j["problem"] = problem.name;
+  j["channel"] = std::string(ToString(problem.channel));
+  j["switch"] = std::string(ToString(problem.sim.switch_function));
+  j["quadrature"] = std::string(ToString(problem.sim.quadrature));
+  j["h"] = problem.sim.h;
+  j["T"] = problem.sim.T;
+  j["gains"] = GainsToOrderedJson(gains);
+  j["scenarios"] = nlohmann::ordered_json::array();
+  for (std::size_t i = 0; i < metrics.size(); ++i) {
+    nlohmann::ordered_json s;
+    s["family"] = std::string(ToString(problem.scenarios[i].family));
+    s["parameters"] = DisturbanceToJson(problem.scenarios[i]);
+    s["metrics"] = MetricsToJson(metrics[i]);
+    j["scenarios"].push_back(s);
+  }
+  if (!a.json.empty()) WriteOutput(a.json, j.dump(2) + "\n");
+  if (a.json != "-") std::cout << MetricsTable(problem, metrics);
+  bool any_diverged = false;
+  for (const Metrics& m : metrics) any_diverged = any_diverged || m.diverged;
+  return any_diverged ? 1 : 0;
+}
+
+}  // namespace
+
+Command AddSimulateCommand(CLI::App& app) {
+  auto a = std::make_shared<SimulateArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "simulate",
+      "Simulate every scenario of PROBLEM with its [gains] (or --gains) and print the SPEC 6\n"
+      "metrics (ISE, IAE, ITAE, est_rms, effort, u_max, tv_per_s, ss_err). Exit 1 if any\n"
+      "rollout diverges.");
+  sub->add_option("problem", a->problem, "problem file (TOML, SPEC 8)")->required();
+  sub->add_option("--gains", a->gains, "gains JSON {delta1, delta2, K, L, Gamma} overriding [gains]");
+  sub->add_option("--json", a->json, "write the metrics as JSON to this file, or - for stdout");
+  sub->add_option("--trajectory", a->trajectory,
+                  "write one scenario's trajectory as CSV (t,r,xa,xb,U,d,dhat,zeta)");
+  sub->add_option("--scenario", a->scenario, "scenario index for --trajectory")
+      ->capture_default_str();
+  sub->add_option("--stride", a->stride, "keep every n-th sample in --trajectory")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  sub->add_option("--threads", a->threads, "OpenMP threads (results do not depend on it)")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
+  return {sub, [a] { return RunSimulate(*a); }};
+}
+
+}  // namespace dobtc::cli

@@ -1,0 +1,19 @@
+#pragma once
+/// \file json_io.hpp
+/// The JSON forms the tool prints (SPEC 9): metrics of a rollout (a diverged rollout has null
+/// metrics, "diverged": true and "diverged_at"), disturbance parameters, gains. Keys keep the
+/// order of SPEC 6.
+
+#include <nlohmann/json.hpp>
+
+#include "dobtc/disturbance.hpp"
+#include "dobtc/gains.hpp"
+#include "dobtc/metrics.hpp"
+
+namespace dobtc {
+
+nlohmann::ordered_json MetricsToJson(const Metrics& m);
+nlohmann::ordered_json DisturbanceToJson(const Disturbance& d);
+nlohmann::ordered_json GainsToOrderedJson(const Gains& g);
+
+}  // namespace dobtc
