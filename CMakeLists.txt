@@ -44,12 +44,18 @@ add_library(dobtc
   src/problem.cpp
   src/rollout.cpp
   src/batch.cpp
+  src/stability.cpp
+  src/search_space.cpp
+  src/objective.cpp
+  src/tuner.cpp
+  src/nlopt_driver.cpp
+  src/ceres_refine.cpp
 )
 target_include_directories(dobtc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(dobtc
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX dobtc_numerics
-  PRIVATE tomlplusplus::tomlplusplus dobtc_warnings)
+  PRIVATE tomlplusplus::tomlplusplus NLopt::nlopt_cxx Ceres::ceres dobtc_warnings)
 
 add_executable(dobtc_cli
   src/cli/main.cpp

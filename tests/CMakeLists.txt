@@ -3,18 +3,43 @@ include(GoogleTest)
 
 set(DOBTC_TEST_SOURCES
   quadrature_test.cpp
+  scalar_test.cpp
   observer_test.cpp
   controller_test.cpp
   metrics_test.cpp
   batch_test.cpp
   paper_presets_test.cpp
+  stability_test.cpp
+  tuner_test.cpp
 )
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/problem_test.cpp)
   list(APPEND DOBTC_TEST_SOURCES problem_test.cpp)
 endif()
 add_executable(dobtc_tests ${DOBTC_TEST_SOURCES})
-target_link_libraries(dobtc_tests PRIVATE dobtc GTest::gtest_main dobtc_warnings)
+target_link_libraries(dobtc_tests PRIVATE dobtc Ceres::ceres GTest::gtest_main dobtc_warnings)
+# Tests reach the tuner's internal stages (src/internal) to run them on analytic problems.
+target_include_directories(dobtc_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(dobtc_tests PRIVATE
   DOBTC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   DOBTC_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
 gtest_discover_tests(dobtc_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+
+# dobtc check (tests/stability_test.cpp runs the executable too, for exact exit codes and JSON).
+add_dependencies(dobtc_tests dobtc_cli)
+target_compile_definitions(dobtc_tests PRIVATE DOBTC_CLI_PATH="$<TARGET_FILE:dobtc_cli>")
+add_test(NAME cli.check.passing
+  COMMAND $<TARGET_FILE:dobtc_cli> check tests/support/passing-check.toml
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+add_test(NAME cli.check.failing_paper_preset
+  COMMAND $<TARGET_FILE:dobtc_cli> check problems/paper/roll-chirp-sgn.toml
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.check.failing_paper_preset PROPERTIES WILL_FAIL TRUE)
+add_test(NAME cli.check.missing_file
+  COMMAND $<TARGET_FILE:dobtc_cli> check tests/support/no-such-problem.toml
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.check.missing_file PROPERTIES WILL_FAIL TRUE)
+add_test(NAME cli.check.json_stdout
+  COMMAND $<TARGET_FILE:dobtc_cli> check tests/support/passing-check.toml --json -
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.check.json_stdout PROPERTIES
+  PASS_REGULAR_EXPRESSION "\"all_hold\": true")

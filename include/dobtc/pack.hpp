@@ -29,6 +29,7 @@ struct alignas(64) Pack {  // 64: the AVX-512 clone uses aligned loads; GCC give
     p.v = x;
     return p;
   }
+  // Element access through double*: GCC gives vector types their element's alias set.
   DOBTC_INLINE double& operator[](int i) { return reinterpret_cast<double*>(&v)[i]; }
   DOBTC_INLINE double operator[](int i) const { return reinterpret_cast<const double*>(&v)[i]; }
 
@@ -66,8 +67,8 @@ template <int N>
 DOBTC_INLINE Pack<N> Abs(const Pack<N>& a) {
   using IVec = typename Pack<N>::IVec;
   using Vec = typename Pack<N>::Vec;
-  const IVec bits = reinterpret_cast<const IVec&>(a.v) & 0x7fffffffffffffffLL;
-  return Pack<N>::Of(reinterpret_cast<const Vec&>(bits));
+  const IVec bits = (IVec)a.v & 0x7fffffffffffffffLL;  // vector casts reinterpret the bits
+  return Pack<N>::Of((Vec)bits);
 }
 template <int N>
 DOBTC_INLINE Pack<N> Sign(const Pack<N>& a) {
@@ -85,18 +86,22 @@ template <int N>
 DOBTC_INLINE Pack<N> Max(const Pack<N>& a, const Pack<N>& b) {
   return Pack<N>::Of(a.v > b.v ? a.v : b.v);
 }
-// Transcendentals go lane by lane through libm, so that each lane equals the scalar path.
+// tanh goes lane by lane through libm, so that each lane equals the scalar path.
 template <int N>
 DOBTC_INLINE Pack<N> Tanh(const Pack<N>& a) {
   Pack<N> r;
   for (int i = 0; i < N; ++i) r[i] = std::tanh(a[i]);
   return r;
 }
+/// The same operations as Sin(double) (scalar.hpp), lane-wise and vectorised.
 template <int N>
 DOBTC_INLINE Pack<N> Sin(const Pack<N>& a) {
-  Pack<N> r;
-  for (int i = 0; i < N; ++i) r[i] = std::sin(a[i]);
-  return r;
+  using Vec = typename Pack<N>::Vec;
+  using IVec = typename Pack<N>::IVec;
+  Vec n, s, c;
+  sin_detail::Reduce(a.v, &n, &s, &c);
+  const IVec quadrant = __builtin_convertvector(n, IVec) & 3;
+  return Pack<N>::Of(quadrant == 0 ? s : (quadrant == 1 ? c : (quadrant == 2 ? -s : -c)));
 }
 
 }  // namespace dobtc

@@ -45,7 +45,7 @@ struct QuadratureAccumulator {
   /// Takes sample y_k (k = 0, 1, 2, ... in order) and returns the integral S_k.
   DOBTC_INLINE T Push(const T& y, long k, const QuadratureRule& rule) {
     const double h = rule.h;
-    T s;
+    T s(0.0);  // every case assigns it; the initialiser only quiets -Wmaybe-uninitialized
     switch (rule.kind) {
       case Quadrature::kEuler:
         s = (k == 0) ? T(0.0) : running + h * y1;

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "dobtc/gains.hpp"
 #include "dobtc/problem.hpp"
 
@@ -40,7 +42,36 @@ std::vector<double> ObserverPolynomial(const Gains& gains);
 
 /// D2: spectral radius of the discrete observer's error map at the problem's h (Euler z plus
 /// the chosen quadrature; for simpson the 2-step map's radius, square-rooted).
+/// simpson-window is checked with the simpson map (its window ring would make the state
+/// window-dimensional). Throws std::invalid_argument if the order is outside
+/// 0..kMaxObserverOrder (the kernel's limit).
 double ObserverSpectralRadius(const SimulationOptions& sim, const Gains& gains);
+
+/// Steps per period of the observer's error map: 2 for simpson and simpson-window (the even /
+/// odd alternation of the composite rule), 1 for trapezoid and euler.
+int ObserverErrorMapPeriod(const SimulationOptions& sim);
+
+/// The linear map of the observer's error state over one step k (d = 0, exact plant):
+///   g0_{k+1} = g0_k - h dhat_k,  dhat_k = sum_j Gamma_j g_{j,k},  g_{j,k} = quadrature of g_{j-1}
+/// (DisturbanceObserver::Estimate then Advance; it is built by pushing unit vectors through
+/// that code). The state, in order: g0, then for each accumulator j = 1..q the fields the rule
+/// reads: simpson y1 y2 y3 even_last even_prev; trapezoid and euler y1 running. (The other
+/// fields are never read by that rule, so they would only add eigenvalues 1 or 0 that are not
+/// modes of the observer.) Dimension 1 + 5q (simpson) or 1 + 2q. Steady for k >= 2 (the
+/// quadrature's start-up cases k = 0, 1 are transients).
+Eigen::MatrixXd ObserverStepMap(const SimulationOptions& sim, const Gains& gains, long k);
+
+/// The map over one period from an even step (k = kObserverSteadyStep): A for trapezoid and
+/// euler, A_odd A_even for simpson. ObserverSpectralRadius = rho(map)^(1/period).
+/// For simpson, y3 and even_prev are overwritten before an even step reads them, so their
+/// columns of A_odd A_even are 0 (eigenvalues 0, not artefact 1s). The q + 1 integrators
+/// (g0 and each even sum) are genuine modes: with Gamma = 0 the map has eigenvalue 1 exactly
+/// q + 1 times, and Gamma_q = 0 leaves one of them at 1 (radius 1, D2 fails), as p(s) then has
+/// a root at 0 (C1 fails).
+Eigen::MatrixXd ObserverErrorMap(const SimulationOptions& sim, const Gains& gains);
+
+/// The (even) step at which the steady maps are taken, far from the start-up cases.
+constexpr long kObserverSteadyStep = 1000;
 
 struct StabilityReport {
   std::vector<Criterion> criteria;                    ///< in SPEC 7 order
@@ -50,9 +81,12 @@ struct StabilityReport {
   const Criterion* Find(const std::string& id) const;
 };
 
-/// C1-C5, D1, D2: the criteria that need no simulation.
+/// C1-C5, D1, D2 (in that order): the criteria that need no simulation. C6 is omitted (not
+/// marked): Find("C6") is null and AllHold() covers the criteria present.
 StabilityReport CheckGains(const Problem& problem, const Gains& gains);
-/// Everything, C6 from simulated rollouts of every scenario of the problem.
+/// Everything, C1..C6, D1, D2 in SPEC 7 order; C6 from simulated rollouts of every scenario of
+/// the problem (roll and pitch channels; yaw and altitude keep roll = pitch = 0 in decoupled
+/// mode, so C6 holds there without a simulation). `threads` >= 1 (SimulateBatch).
 StabilityReport CheckStability(const Problem& problem, const Gains& gains, int threads = 2);
 
 }  // namespace dobtc

@@ -1,0 +1,84 @@
+#pragma once
+/// \file tuner.hpp
+/// Automated gain search (`dobtc tune`): minimise the problem's objective (objective.hpp)
+/// over its [search] boxes subject to its constraints, with NLopt (global and local methods)
+/// and a Ceres refinement for smooth switching.
+///
+/// Reproducibility: every random choice derives from `seed`; evaluations are bit-identical for
+/// any thread count (batch.hpp), independent starts run in a fixed order of results, so the
+/// same seed gives the same gains for any `threads` (unless a time limit or Ctrl-C cuts a run).
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dobtc/objective.hpp"
+#include "dobtc/problem.hpp"
+
+namespace dobtc {
+
+enum class Algorithm {
+  kPipeline,      ///< default: isres (global) -> cobyla multistart (local) -> ceres (sat/tanh)
+  kIsres,         ///< NLopt GN_ISRES, inequality constraints by stochastic ranking
+  kAuglagIsres,   ///< NLopt AUGLAG (augmented Lagrangian) around GN_ISRES
+  kCobyla,        ///< NLopt LN_COBYLA from the baseline (local, constrained)
+  kAuglagBobyqa,  ///< NLopt AUGLAG around LN_BOBYQA (local)
+  kCeres,         ///< Ceres least-squares refinement from the baseline (sat/tanh only)
+  kRandom,        ///< uniform random search in the boxes (a yardstick)
+};
+std::string_view ToString(Algorithm a);
+std::optional<Algorithm> AlgorithmFromString(std::string_view s);
+/// Every name with a one-line description, for --help.
+std::string AlgorithmHelp();
+
+struct TuneProgress {
+  long evaluations = 0;
+  long budget = 0;
+  double elapsed = 0;       ///< [s]
+  double best_cost = 0;     ///< best feasible cost so far (+inf if none)
+  std::string stage;
+};
+
+struct TuneOptions {
+  Algorithm algorithm = Algorithm::kPipeline;
+  long budget = 3000;          ///< objective evaluations (each simulates every scenario)
+  double time_limit = 0;       ///< [s]; 0 = none
+  std::uint64_t seed = 1;
+  int threads = 2;
+  std::function<void(const TuneProgress&)> progress;  ///< called now and then (any thread)
+  const std::atomic<bool>* stop = nullptr;            ///< set to stop early (Ctrl-C)
+};
+
+/// One evaluated point, for history.csv.
+struct HistoryRow {
+  long evaluation = 0;
+  double elapsed = 0;
+  std::string stage;
+  double cost = 0;
+  bool feasible = false;
+  double max_violation = 0;
+  double best_feasible = 0;  ///< best feasible cost up to and including this row
+  Gains gains;
+};
+
+struct TuneSummary {
+  std::string algorithm;
+  std::uint64_t seed = 1;
+  Evaluation baseline;
+  Evaluation best;            ///< best feasible point, else the least infeasible one
+  bool found_feasible = false;
+  long evaluations = 0;
+  double wall_time = 0;        ///< [s]
+  bool interrupted = false;    ///< stopped by Ctrl-C or the time limit
+  std::string termination;     ///< why it stopped, in words
+  std::vector<std::string> stages;  ///< what ran, with a result each ("ceres: kept", ...)
+  std::vector<HistoryRow> history;
+};
+
+/// Runs the search. Throws InputError if the problem has nothing to search.
+TuneSummary Tune(const Problem& problem, const TuneOptions& options);
+
+}  // namespace dobtc

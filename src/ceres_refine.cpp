@@ -1,0 +1,250 @@
+// The Ceres refinement stage of the tuner (see ceres_refine.hpp for the residuals and the
+// reparameterisation).
+
+#include "dobtc/ceres_refine.hpp"
+
+#include <ceres/ceres.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
+
+#include "dobtc/closed_loop.hpp"
+#include "dobtc/jet_ops.hpp"
+#include "internal/tune_context.hpp"
+
+namespace dobtc {
+
+namespace {
+// A gain must be positive for its log; one this close to its form's bound is moved inside.
+constexpr double kInsideFraction = 1e-3;
+}  // namespace
+
+std::vector<double> GainsToTheta(const Gains& g, const Reparameterization& r) {
+  std::vector<double> th(kRefineParameters, 0.0);
+  auto safe_log = [](double x, double scale) {
+    return std::log(std::max(x, kInsideFraction * std::max(scale, 1e-12)));
+  };
+  th[0] = safe_log(g.delta1, 1.0);
+  th[1] = safe_log(g.delta2, 1.0);
+  th[3] = safe_log(g.L, 1.0);
+  const double c3 = (g.L * g.L + 1.0) * 0.5;
+  th[2] = r.K_from_L ? safe_log(g.K - c3, c3) : safe_log(g.K, 1.0);
+  double sum_sq = 0.0;
+  for (int j = 1; j <= g.Order(); ++j) {
+    th[static_cast<std::size_t>(4 + j)] = safe_log(g.Gamma[static_cast<std::size_t>(j)], 1.0);
+    const double gj = std::exp(th[static_cast<std::size_t>(4 + j)]);
+    sum_sq += gj * gj;
+  }
+  th[4] = r.Gamma0_from_rest ? safe_log(g.Gamma[0] - sum_sq - 0.5, sum_sq + 0.5)
+                             : safe_log(g.Gamma[0], 1.0);
+  return th;
+}
+
+Gains ThetaToPlainGains(const std::vector<double>& theta, int q, const Reparameterization& r) {
+  GainsT<double> k{};
+  ThetaToGains(theta.data(), q, r, &k);
+  Gains g;
+  g.delta1 = k.delta1;
+  g.delta2 = k.delta2;
+  g.K = k.K;
+  g.L = k.L;
+  g.Gamma.assign(k.Gamma.begin(), k.Gamma.begin() + q + 1);
+  return g;
+}
+
+namespace internal {
+namespace {
+
+/// Writes the residuals of ceres_refine.hpp; stops (and fails the evaluation) on divergence.
+template <typename T>
+struct ResidualSink {
+  T* out;
+  long stride;
+  double w_track, w_est, h;
+  long count = 0;
+  bool finite = true;
+
+  bool operator()(const StepSample<T, double>& s) {
+    using std::isfinite;
+    if (!isfinite(Value(s.xa)) || !(std::fabs(Value(s.xa)) <= kDivergenceBound) ||
+        !isfinite(Value(s.dhat))) {
+      finite = false;
+      return false;
+    }
+    if (s.k % stride != 0) return true;
+    out[2 * count] = std::sqrt(w_track * h * (1.0 + s.t)) * (s.xa - s.r.r);
+    out[2 * count + 1] = std::sqrt(w_est * h) * (s.dhat - s.d);
+    ++count;
+    return true;
+  }
+};
+
+struct RolloutResiduals {
+  const LoopSetup* setup;
+  DisturbanceCoefficients<double> dist;
+  int q;
+  Reparameterization reparam;
+  long stride;
+  double w_track, w_est;
+  std::atomic<long>* evaluations;
+
+  template <typename T>
+  bool operator()(const T* theta, T* residuals) const {
+    ++*evaluations;
+    GainsT<T> g;
+    ThetaToGains(theta, q, reparam, &g);
+    std::vector<T> ring(static_cast<std::size_t>(q * setup->sim.Rule().RingSize()));
+    ResidualSink<T> sink{residuals, stride, w_track, w_est, setup->sim.h};
+    RunClosedLoop(*setup, g, q, dist, ring.empty() ? nullptr : ring.data(), sink);
+    return sink.finite;
+  }
+};
+
+class StopCallback : public ceres::IterationCallback {
+ public:
+  StopCallback(const TuneContext& ctx, const std::atomic<long>& evals, long max_evals)
+      : ctx_(ctx), evals_(evals), max_(max_evals) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary&) override {
+    if (ctx_.Interrupted() || evals_.load() >= max_) return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+    return ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  const TuneContext& ctx_;
+  const std::atomic<long>& evals_;
+  long max_;
+};
+
+// An autodiff rollout (Jet with kRefineParameters derivatives) costs about this many scalar
+// rollouts (measured with `dobtc bench`'s kernel section); it is charged so to the budget.
+constexpr long kJetRolloutCost = 15;
+
+// Residuals kept per rollout: enough to resolve the responses, few enough for dense QR.
+constexpr long kResidualStepsPerRollout = 4000;
+
+}  // namespace
+
+bool RunCeresStage(TuneContext& ctx, const Gains& start, long max_evals, Trace& trace,
+                   std::string* message) {
+  if (!ctx.Objective()) {
+    *message = "skipped (no simulation-backed objective)";
+    return false;
+  }
+  const ObjectiveEvaluator& ev = *ctx.Objective();
+  const Problem& p = ev.GetProblem();
+  if (p.sim.switch_function == SwitchFunction::kSgn) {
+    *message = "skipped (sgn switching is not differentiable)";
+    return false;
+  }
+  if (max_evals < 3 * kJetRolloutCost) {
+    *message = "skipped (no budget left)";
+    return false;
+  }
+  const int q = start.Order();
+  // Which theta entries vary: the searched gains.
+  std::vector<bool> vary(kRefineParameters, false);
+  for (const SearchParameter& sp : ctx.Space().Parameters()) vary[static_cast<std::size_t>(sp.index)] = true;
+  Reparameterization rp;
+  const bool paper = p.search.constraints == ConstraintSet::kPaper;
+  rp.K_from_L = paper && vary[2];
+  rp.Gamma0_from_rest = paper && vary[4];
+  std::vector<double> theta = GainsToTheta(start, rp);
+
+  // Objective weights: tracking (ISE, IAE, ITAE, ss_err) and estimation (est_rms).
+  double w_track = 0, w_est = 0;
+  for (const auto& [name, w] : p.objective.weights) {
+    if (name == "est_rms") w_est += w;
+    if (name == "ISE" || name == "IAE" || name == "ITAE" || name == "ss_err") w_track += w;
+  }
+  if (w_track + w_est <= 0) {
+    *message = "skipped (the objective has no tracking or estimation term)";
+    return false;
+  }
+
+  const LoopSetup setup = p.Setup();
+  const long N = setup.sim.Steps();
+  const long stride = std::max<long>(1, N / kResidualStepsPerRollout);
+  const long n_res = 2 * ((N + stride - 1) / stride);
+  std::atomic<long> evaluations{0};
+  ceres::Problem problem;
+  for (std::size_t s = 0; s < p.scenarios.size(); ++s) {
+    // Normalise by the baseline's ITAE and est_rms^2 so the two terms weigh as in the objective.
+    const double n_track = ev.Normaliser("ITAE", s);
+    const double n_est = ev.Normaliser("est_rms", s);
+    auto* f = new RolloutResiduals{&setup, CoefficientsOf(p.scenarios[s]), q, rp, stride,
+                                   w_track * static_cast<double>(stride) / n_track,
+                                   w_est * static_cast<double>(stride) / (setup.sim.T * n_est * n_est),
+                                   &evaluations};
+    problem.AddResidualBlock(
+        new ceres::AutoDiffCostFunction<RolloutResiduals, ceres::DYNAMIC, kRefineParameters>(
+            f, static_cast<int>(n_res)),
+        nullptr, theta.data());
+  }
+  std::vector<int> constant;
+  for (int i = 0; i < kRefineParameters; ++i)
+    if (!vary[static_cast<std::size_t>(i)] || (i >= 5 + q)) constant.push_back(i);
+  if (static_cast<int>(constant.size()) == kRefineParameters) {
+    *message = "skipped (nothing to vary)";
+    return false;
+  }
+  if (!constant.empty())
+    problem.SetManifold(theta.data(), new ceres::SubsetManifold(kRefineParameters, constant));
+  // A local refinement: each varied entry stays within kLocalRadius (in log units, a factor
+  // e^0.5 = 1.65) of the start, and within its box where the map is a plain log of one gain.
+  // The least-squares surrogate knows neither the u_max / tv limits nor D1 / D2, so large
+  // moves mostly end infeasible; small ones keep what the derivative-free stages secured.
+  constexpr double kLocalRadius = 0.5;
+  for (const SearchParameter& sp : ctx.Space().Parameters()) {
+    const int i = sp.index;
+    const double t0 = theta[static_cast<std::size_t>(i)];
+    double lo = t0 - kLocalRadius, hi = t0 + kLocalRadius;
+    const bool plain = !((i == 2 && rp.K_from_L) || (i == 4 && rp.Gamma0_from_rest));
+    if (plain && sp.lo > 0) lo = std::max(lo, std::log(sp.lo));
+    if (sp.hi > 0) hi = std::min(hi, std::log(sp.hi));
+    if (!(hi > lo)) hi = lo + 1e-12;
+    problem.SetParameterLowerBound(theta.data(), i, lo);
+    problem.SetParameterUpperBound(theta.data(), i, hi);
+  }
+  for (int i = 0; i < kRefineParameters; ++i) {  // keep the start inside its bounds
+    const double lo = problem.GetParameterLowerBound(theta.data(), i);
+    const double hi = problem.GetParameterUpperBound(theta.data(), i);
+    theta[static_cast<std::size_t>(i)] = std::clamp(theta[static_cast<std::size_t>(i)], lo, hi);
+  }
+
+  ceres::Solver::Options opt;
+  opt.linear_solver_type = ceres::DENSE_QR;
+  opt.max_num_iterations = 10;  // each iteration is an autodiff rollout of every scenario
+  opt.num_threads = 1;  // Ceres sums per-thread partial costs: one thread keeps runs identical
+  opt.logging_type = ceres::SILENT;
+  opt.minimizer_progress_to_stdout = false;
+  opt.function_tolerance = 1e-8;
+  StopCallback stop(ctx, evaluations,
+                    (max_evals - 1) * static_cast<long>(p.scenarios.size()) / kJetRolloutCost);
+  opt.callbacks.push_back(&stop);
+  ceres::Solver::Summary summary;
+  ceres::Solve(opt, &problem, &summary);
+
+  // Keep the result only if it is feasible, in the boxes, and lowers the true objective.
+  // An autodiff rollout of one scenario counts as kJetRolloutCost / S evaluations.
+  ctx.CountExternal(evaluations.load() * kJetRolloutCost / static_cast<long>(p.scenarios.size()));
+  // The reparameterised K and Gamma_0 are not bounded by their boxes: clamp into them (the
+  // clamped point must then pass the same feasibility test as any other).
+  const Gains refined = ThetaToPlainGains(theta, q, rp);
+  const bool in_box = ctx.Space().Contains(refined);
+  const Evaluation& inc = ctx.Incumbent();
+  const Evaluation e = ctx.Evaluate(ctx.Space().ToUnit(refined), trace);
+  const bool kept = e.feasible && (!inc.feasible || e.cost < inc.cost);
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "%s after %d iterations, %ld rollouts (%s); cost %.6g vs %.6g%s%s",
+                kept ? "kept" : "discarded", static_cast<int>(summary.iterations.size()),
+                evaluations.load(), ceres::TerminationTypeToString(summary.termination_type),
+                e.cost, inc.cost, in_box ? "" : " (clamped to its box)",
+                kept ? "" : (!e.feasible ? " (infeasible)" : " (no better)"));
+  *message = buf;
+  return kept;
+}
+
+}  // namespace internal
+}  // namespace dobtc

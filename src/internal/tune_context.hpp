@@ -1,0 +1,134 @@
+#pragma once
+// The state one tuning run shares between its stages: the evaluator, the unit-cube map, the
+// evaluation budget, the clock, the stop flag, the history and the incumbent.
+//
+// Thread use: independent starts may evaluate concurrently. Each start records into its own
+// Trace; traces are merged in start order afterwards, so the history and the incumbent do not
+// depend on which thread ran what.
+
+#include <atomic>
+#include <chrono>
+#include <limits>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "dobtc/objective.hpp"
+#include "dobtc/search_space.hpp"
+#include "dobtc/tuner.hpp"
+
+namespace dobtc::internal {
+
+/// Whether a is better than b: feasible beats infeasible; then lower cost (feasible) or lower
+/// violation (infeasible). Ties keep b (the earlier point).
+inline bool Better(const Evaluation& a, const Evaluation& b) {
+  if (a.feasible != b.feasible) return a.feasible;
+  if (a.feasible) return a.cost < b.cost;
+  return a.max_violation < b.max_violation;
+}
+
+/// The points one stage or start evaluated, in order.
+struct Trace {
+  std::string stage;
+  std::vector<Evaluation> points;
+  bool has_best = false;
+  Evaluation best;
+
+  void Add(const Evaluation& e) {
+    points.push_back(e);
+    if (!has_best || Better(e, best)) {
+      best = e;
+      has_best = true;
+    }
+  }
+};
+
+class TuneContext {
+ public:
+  /// `objective` is the simulation-backed evaluator when there is one (the Ceres stage needs
+  /// its problem); analytic test problems pass only `evaluator`.
+  TuneContext(const PointEvaluator& evaluator, const SearchSpace01& space,
+              const TuneOptions& options, const ObjectiveEvaluator* objective = nullptr)
+      : evaluator_(evaluator), objective_(objective), space_(space), options_(options),
+        start_(std::chrono::steady_clock::now()) {
+    incumbent_ = evaluator.Baseline();
+    has_incumbent_ = true;
+  }
+
+  const PointEvaluator& Evaluator() const { return evaluator_; }
+  const ObjectiveEvaluator* Objective() const { return objective_; }
+  const SearchSpace01& Space() const { return space_; }
+  const TuneOptions& Options() const { return options_; }
+
+  double Elapsed() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+  /// Stop requested (Ctrl-C) or time limit reached.
+  bool Interrupted() const {
+    if (options_.stop && options_.stop->load()) return true;
+    return options_.time_limit > 0 && Elapsed() >= options_.time_limit;
+  }
+  long Used() const { return used_.load(); }
+  long Remaining() const { return options_.budget - used_.load(); }
+
+  /// Evaluates unit point u (counts one evaluation) and appends it to `trace`.
+  Evaluation Evaluate(const std::vector<double>& u, Trace& trace) {
+    Evaluation e = evaluator_.Evaluate(space_.ToGains(u));
+    Count(1, e);
+    trace.Add(e);
+    return e;
+  }
+  /// Counts work done outside Evaluate (e.g. Ceres's autodiff rollouts) against the budget.
+  void CountExternal(long n) { used_ += n; }
+  /// Evaluates several points at once in the batch kernel (one pack per 8 points).
+  std::vector<Evaluation> EvaluateMany(const std::vector<std::vector<double>>& us, Trace& trace);
+
+  /// Appends a finished trace (history, incumbent) — call in a fixed order.
+  void Merge(const Trace& trace);
+
+  const Evaluation& Incumbent() const { return incumbent_; }
+  /// Forgets the incumbent (the baseline, when it lies outside the search boxes: the result
+  /// must be a point of the search space).
+  void DropIncumbent() {
+    incumbent_ = Evaluation{};
+    incumbent_.cost = std::numeric_limits<double>::infinity();
+    incumbent_.max_violation = std::numeric_limits<double>::infinity();
+    incumbent_.gains = space_.Baseline();
+  }
+  bool FoundFeasible() const { return incumbent_.feasible; }
+  std::vector<HistoryRow>& History() { return history_; }
+  double BestFeasibleSoFar() const { return best_live_.load(); }
+  void SetStage(const std::string& s) {
+    std::lock_guard<std::mutex> lock(mu_);
+    stage_ = s;
+  }
+
+ private:
+  void Count(long n, const Evaluation& e);
+
+  const PointEvaluator& evaluator_;
+  const ObjectiveEvaluator* objective_;
+  const SearchSpace01& space_;
+  const TuneOptions& options_;
+  std::chrono::steady_clock::time_point start_;
+  std::atomic<long> used_{0};
+  std::atomic<double> best_live_{std::numeric_limits<double>::infinity()};
+  std::mutex mu_;
+  std::string stage_;
+  double last_report_ = -1.0;
+  Evaluation incumbent_;
+  bool has_incumbent_ = false;
+  std::vector<HistoryRow> history_;
+};
+
+/// NLopt stage: runs `algorithm` from u0 for at most `max_evals` evaluations.
+void RunNloptStage(TuneContext& ctx, Algorithm algorithm, const std::vector<double>& u0,
+                   long max_evals, std::uint64_t seed, Trace& trace);
+/// Uniform random search, evaluated in batches.
+void RunRandomStage(TuneContext& ctx, long max_evals, std::uint64_t seed, Trace& trace);
+/// Ceres refinement from `start`; returns the refined gains' evaluation (in trace) or nothing.
+/// `message` says what happened.
+bool RunCeresStage(TuneContext& ctx, const Gains& start, long max_evals, Trace& trace,
+                   std::string* message);
+
+}  // namespace dobtc::internal

@@ -1,0 +1,137 @@
+#include "dobtc/objective.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "dobtc/batch.hpp"
+
+namespace dobtc {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// A baseline metric this small (e.g. an ss_err of exactly 0) is not a usable normaliser.
+constexpr double kTinyNormaliser = 1e-300;
+
+bool InSet(ConstraintSet set, const std::string& id) {
+  if (id == "D1" || id == "D2") return true;  // sampled-data criteria: always (SPEC 8)
+  switch (set) {
+    case ConstraintSet::kPaper: return id == "C1" || id == "C2" || id == "C3" || id == "C4";
+    case ConstraintSet::kHurwitz: return id == "C1" || id == "C4";
+    case ConstraintSet::kNone: return false;
+  }
+  return false;
+}
+
+/// c = -margin / scale: negative when the criterion holds, O(1) near its boundary.
+double ScaledViolation(const Criterion& c) {
+  return -c.margin / (1.0 + std::fabs(c.value));
+}
+
+std::vector<double> LimitValues(const Limit& limit, const std::vector<Metrics>& base,
+                                const char* metric) {
+  std::vector<double> v;
+  if (limit.kind == Limit::Kind::kNone) return v;
+  for (const Metrics& m : base)
+    v.push_back(limit.kind == Limit::Kind::kValue ? limit.value : m.Get(metric));
+  return v;
+}
+
+}  // namespace
+
+ObjectiveEvaluator::ObjectiveEvaluator(const Problem& problem, int threads)
+    : problem_(problem), threads_(std::max(1, threads)) {
+  baseline_metrics_ = SimulateBatch(problem.Setup(), {problem.baseline}, problem.scenarios,
+                                    BatchOptions{threads_, false});
+  u_max_limit_ = LimitValues(problem.objective.u_max_limit, baseline_metrics_, "u_max");
+  tv_limit_ = LimitValues(problem.objective.tv_limit, baseline_metrics_, "tv_per_s");
+  const StabilityReport r = CheckGains(problem, problem.baseline);
+  for (const Criterion& c : r.criteria)
+    if (InSet(problem.search.constraints, c.id)) names_.push_back(c.id);
+  if (!u_max_limit_.empty()) names_.push_back("u_max_limit");
+  if (!tv_limit_.empty()) names_.push_back("tv_limit");
+  names_.push_back("no_divergence");
+  baseline_ = Score(problem.baseline, baseline_metrics_);
+}
+
+double ObjectiveEvaluator::Normaliser(const std::string& name, std::size_t s) const {
+  if (problem_.objective.normalize == Normalize::kNone) return 1.0;
+  const double b = baseline_metrics_[s].Get(name);
+  return std::isfinite(b) && b > kTinyNormaliser ? b : 1.0;
+}
+
+double ObjectiveEvaluator::ScenarioCost(const Metrics& m, std::size_t s) const {
+  if (m.diverged) return kInf;
+  double c = 0.0;
+  for (const auto& [name, w] : problem_.objective.weights) c += w * m.Get(name) / Normaliser(name, s);
+  return c;
+}
+
+Evaluation ObjectiveEvaluator::Evaluate(const Gains& gains) const {
+  std::vector<Metrics> m = SimulateBatch(problem_.Setup(), {gains}, problem_.scenarios,
+                                         BatchOptions{threads_, false});
+  return Score(gains, std::move(m));
+}
+
+std::vector<Evaluation> PointEvaluator::EvaluateMany(const std::vector<Gains>& gains) const {
+  std::vector<Evaluation> out;
+  out.reserve(gains.size());
+  for (const Gains& g : gains) out.push_back(Evaluate(g));
+  return out;
+}
+
+std::vector<Evaluation> ObjectiveEvaluator::EvaluateMany(const std::vector<Gains>& gains) const {
+  const std::vector<Metrics> m = SimulateBatch(problem_.Setup(), gains, problem_.scenarios,
+                                               BatchOptions{threads_, false});
+  const std::size_t S = problem_.scenarios.size();
+  std::vector<Evaluation> out;
+  out.reserve(gains.size());
+  for (std::size_t g = 0; g < gains.size(); ++g)
+    out.push_back(Score(gains[g], std::vector<Metrics>(m.begin() + static_cast<long>(g * S),
+                                                       m.begin() + static_cast<long>((g + 1) * S))));
+  return out;
+}
+
+Evaluation ObjectiveEvaluator::Score(const Gains& gains, std::vector<Metrics> metrics) const {
+  Evaluation e;
+  e.gains = gains;
+  e.metrics = std::move(metrics);
+  const std::size_t S = e.metrics.size();
+  bool diverged = false;
+  double agg = problem_.objective.aggregate == Aggregate::kMax ? -kInf : 0.0;
+  for (std::size_t s = 0; s < S; ++s) {
+    const double c = ScenarioCost(e.metrics[s], s);
+    diverged = diverged || e.metrics[s].diverged;
+    agg = problem_.objective.aggregate == Aggregate::kMax ? std::max(agg, c) : agg + c;
+  }
+  if (problem_.objective.aggregate == Aggregate::kMean) agg /= static_cast<double>(S);
+  e.cost = diverged ? kInf : agg;
+
+  bool feasible = !diverged;
+  const StabilityReport r = CheckGains(problem_, gains);
+  for (const Criterion& c : r.criteria) {
+    if (!InSet(problem_.search.constraints, c.id)) continue;
+    e.constraints.push_back(ScaledViolation(c));
+    feasible = feasible && c.holds;
+  }
+  auto limit = [&](const std::vector<double>& lim, const char* metric) {
+    if (lim.empty()) return;
+    double worst = -kInf;
+    for (std::size_t s = 0; s < S; ++s) {
+      const double v = e.metrics[s].diverged ? kInf : e.metrics[s].Get(metric);
+      worst = std::max(worst, v / lim[s] - 1.0);
+    }
+    e.constraints.push_back(std::isfinite(worst) ? worst : 1e3);
+    feasible = feasible && worst <= 0.0;
+  };
+  limit(u_max_limit_, "u_max");
+  limit(tv_limit_, "tv_per_s");
+  e.constraints.push_back(diverged ? 1.0 : -1.0);
+  e.feasible = feasible;
+  e.max_violation = 0.0;
+  for (double c : e.constraints) e.max_violation = std::max(e.max_violation, c);
+  if (!std::isfinite(e.max_violation)) e.max_violation = 1e3;
+  return e;
+}
+
+}  // namespace dobtc

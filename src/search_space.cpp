@@ -1,0 +1,85 @@
+#include "dobtc/search_space.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace dobtc {
+
+namespace {
+constexpr double kLogSpanRatio = 100.0;  // two decades or more: search in log space
+}
+
+SearchSpace01::SearchSpace01(const SearchSpace& s, const Gains& baseline) : baseline_(baseline) {
+  auto add = [this](const char* name, int index, const std::optional<Box>& box) {
+    if (!box) return;
+    SearchParameter p;
+    p.name = name;
+    p.index = index;
+    p.lo = box->lo;
+    p.hi = box->hi;
+    p.log = p.lo > 0.0 && p.hi / p.lo >= kLogSpanRatio;
+    if (p.hi > p.lo) params_.push_back(p);  // a point box is a fixed gain
+  };
+  add("delta1", 0, s.delta1);
+  add("delta2", 1, s.delta2);
+  add("K", 2, s.K);
+  add("L", 3, s.L);
+  for (std::size_t j = 0; j < s.Gamma.size() && static_cast<int>(j) <= baseline.Order(); ++j) {
+    const std::string name = "Gamma" + std::to_string(j);
+    add(name.c_str(), 4 + static_cast<int>(j), s.Gamma[j]);
+  }
+}
+
+double SearchSpace01::Get(const Gains& g, int index) {
+  switch (index) {
+    case 0: return g.delta1;
+    case 1: return g.delta2;
+    case 2: return g.K;
+    case 3: return g.L;
+    default: return g.Gamma.at(static_cast<std::size_t>(index - 4));
+  }
+}
+
+void SearchSpace01::Set(Gains& g, int index, double v) {
+  switch (index) {
+    case 0: g.delta1 = v; break;
+    case 1: g.delta2 = v; break;
+    case 2: g.K = v; break;
+    case 3: g.L = v; break;
+    default: g.Gamma.at(static_cast<std::size_t>(index - 4)) = v;
+  }
+}
+
+Gains SearchSpace01::ToGains(const std::vector<double>& u) const {
+  if (u.size() != params_.size()) throw std::invalid_argument("search point has wrong size");
+  Gains g = baseline_;
+  for (std::size_t i = 0; i < params_.size(); ++i) {
+    const SearchParameter& p = params_[i];
+    const double t = std::clamp(u[i], 0.0, 1.0);
+    const double x = p.log ? p.lo * std::pow(p.hi / p.lo, t) : p.lo + t * (p.hi - p.lo);
+    Set(g, p.index, std::clamp(x, p.lo, p.hi));
+  }
+  return g;
+}
+
+std::vector<double> SearchSpace01::ToUnit(const Gains& g) const {
+  std::vector<double> u(params_.size());
+  for (std::size_t i = 0; i < params_.size(); ++i) {
+    const SearchParameter& p = params_[i];
+    const double x = std::clamp(Get(g, p.index), p.lo, p.hi);
+    u[i] = p.log ? std::log(x / p.lo) / std::log(p.hi / p.lo) : (x - p.lo) / (p.hi - p.lo);
+    u[i] = std::clamp(u[i], 0.0, 1.0);
+  }
+  return u;
+}
+
+bool SearchSpace01::Contains(const Gains& g) const {
+  for (const SearchParameter& p : params_) {
+    const double x = Get(g, p.index);
+    if (!(x >= p.lo && x <= p.hi)) return false;
+  }
+  return true;
+}
+
+}  // namespace dobtc

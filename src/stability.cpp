@@ -1,0 +1,480 @@
+// The stability criteria of SPEC 7: the paper's C1-C6 and the sampled-data D1, D2.
+
+#include "dobtc/stability.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+
+#include <Eigen/Eigenvalues>
+
+#include "dobtc/batch.hpp"
+#include "dobtc/observer.hpp"
+
+namespace dobtc {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kPi = 3.14159265358979323846;
+
+/// Routh-Hurwitz: an entry b = (u - v) / c whose difference u - v is below this fraction of
+/// |u| + |v| is an exact zero. Each product carries ~1e-16 relative rounding and a few rows of
+/// propagation keep the error far below 1e-12, so a smaller difference is the rounding of a
+/// true zero (e.g. Gamma_0 Gamma_1 = Gamma_2 with decimal gains that are not binary fractions).
+constexpr double kRouthZeroTolerance = 1e-12;
+/// Routh-Hurwitz: the stand-in for a zero first-column entry (the epsilon method), relative to
+/// the size of that row and the one above: small enough that only its sign matters below it.
+constexpr double kRouthEpsilon = 1e-9;
+/// C1: a root with |Re| below this times the largest |root| counts as on the imaginary axis
+/// (marginal, not Hurwitz). The companion-matrix eigenvalues carry errors of a few eps times
+/// the matrix norm (the scale), so a smaller real part cannot be told from zero.
+constexpr double kRootRealTolerance = 1e-12;
+/// C5: F+ F is 1 when |F+ F - 1| is below this: SPEC reproduces numbers to about 1e-9, and the
+/// Moore-Penrose F+ in double gives F+ F within a few ulps of 1.
+constexpr double kPseudoInverseTolerance = 1e-9;
+/// D2: a spectral radius within this of 1 is 1 (marginal, fails): the eigenvalues of the O(1)
+/// error map carry errors of a few eps (a genuine integrator, e.g. Gamma_q = 0, came out at
+/// 1 - 2e-15), and 1e-12 is a decay rate of 1e-12 / h, below 1e-8 1/s at h = 1e-4.
+constexpr double kRadiusMarginalTolerance = 1e-12;
+/// D1: the sampled linear reaching law zeta_{k+1} = (1 - c h) zeta_k is stable iff c h < 2.
+constexpr double kReachingLawBound = 2.0;
+/// C6 (Assumption 3): |roll|, |pitch| < pi/2 [rad].
+constexpr double kAttitudeBound = kPi / 2.0;
+/// eq. (54) as printed: F+ = [1.6, 0.8] for F = [4, 6] (F+ F = 11.2, not a pseudo-inverse).
+constexpr double kPrintedFplus[2] = {1.6, 0.8};
+
+std::string Num(double x) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.6g", x);
+  return buf;
+}
+
+std::string Pair(double a, double b) { return "[" + Num(a) + ", " + Num(b) + "]"; }
+
+Criterion Make(const char* id, double value, double margin, std::string note) {
+  Criterion c;
+  c.id = id;
+  c.value = value;
+  c.margin = margin;
+  c.holds = margin > 0.0;  // false for NaN too
+  c.note = std::move(note);
+  return c;
+}
+
+void ValidateCoefficients(const std::vector<double>& a, const char* who) {
+  if (a.empty()) throw std::invalid_argument(std::string(who) + ": no coefficients");
+  for (double c : a)
+    if (!std::isfinite(c))
+      throw std::invalid_argument(std::string(who) + ": non-finite coefficient");
+  if (a[0] == 0.0) throw std::invalid_argument(std::string(who) + ": leading coefficient is 0");
+}
+
+// ---- D2: the observer's error map -------------------------------------------------------
+
+using Field = double QuadratureAccumulator<double>::*;
+
+/// The accumulator fields a rule reads (ObserverStepMap's state). The others are never read by
+/// that rule: simpson never touches `running`, trapezoid / euler never read y2, y3 or the even
+/// sums. Keeping them would add eigenvalues exactly 1 (fields left unchanged) or 0 that are
+/// artefacts of the struct, not modes of the observer.
+std::vector<Field> LiveFields(Quadrature q) {
+  using A = QuadratureAccumulator<double>;
+  switch (q) {
+    case Quadrature::kSimpson:
+    case Quadrature::kSimpsonWindow:
+      return {&A::y1, &A::y2, &A::y3, &A::even_last, &A::even_prev};
+    case Quadrature::kTrapezoid:
+    case Quadrature::kEuler:
+      return {&A::y1, &A::running};
+  }
+  return {};
+}
+
+/// The rule D2 analyses: simpson-window as simpson (SPEC 3: the same rule before the window
+/// fills; afterwards the ring of window + 1 partial sums would be part of the state).
+QuadratureRule AnalysedRule(const SimulationOptions& sim) {
+  QuadratureRule rule = sim.Rule();
+  if (rule.kind == Quadrature::kSimpsonWindow) rule.kind = Quadrature::kSimpson;
+  return rule;
+}
+
+double SpectralRadius(const Eigen::MatrixXd& M) {
+  if (!M.allFinite()) return kInf;
+  if (M.rows() == 0) return 0.0;
+  Eigen::EigenSolver<Eigen::MatrixXd> es(M, /*computeEigenvectors=*/false);
+  if (es.info() != Eigen::Success) throw std::runtime_error("D2: eigenvalue iteration failed");
+  return es.eigenvalues().cwiseAbs().maxCoeff();
+}
+
+// ---- C5: printing F+ ---------------------------------------------------------------------
+
+/// F+ = F^T / (F^T F) as exact fractions when F is integral (e.g. [1/13, 3/26]), else "".
+std::string PseudoInverseFractions(const std::array<double, 2>& F) {
+  constexpr double kMaxExact = 1e6;  // keeps F^T F an exact integer in double
+  for (double f : F)
+    if (f != std::round(f) || std::fabs(f) > kMaxExact) return "";
+  const long a = std::lround(F[0]), b = std::lround(F[1]);
+  const long den = a * a + b * b;
+  auto frac = [den](long num) {
+    if (num == 0) return std::string("0");
+    const long g = std::gcd(std::labs(num), den);
+    const long n = num / g, d = den / g;
+    return d == 1 ? std::to_string(n) : std::to_string(n) + "/" + std::to_string(d);
+  };
+  return "[" + frac(a) + ", " + frac(b) + "]";
+}
+
+std::string TruePseudoInverse(const std::array<double, 2>& F) {
+  const std::array<double, 2> P = PseudoInverse(F);
+  const std::string exact = PseudoInverseFractions(F);
+  return exact.empty() ? Pair(P[0], P[1]) : exact + " = " + Pair(P[0], P[1]);
+}
+
+// ---- the criteria ------------------------------------------------------------------------
+
+Criterion CheckHurwitz(const Gains& gains, StabilityReport* report) {
+  const std::vector<double> p = ObserverPolynomial(gains);
+  const RouthHurwitzResult rh = RouthHurwitz(p);
+  report->observer_roots = PolynomialRoots(p);
+  double max_re = -kInf, min_abs_re = kInf, scale = 0.0;
+  for (const auto& r : report->observer_roots) {
+    max_re = std::max(max_re, r.real());
+    min_abs_re = std::min(min_abs_re, std::fabs(r.real()));
+    scale = std::max(scale, std::abs(r));
+  }
+  const bool on_axis = std::fabs(max_re) <= kRootRealTolerance * scale;
+  const bool holds = rh.hurwitz && max_re < -kRootRealTolerance * scale;
+  // [1/s]: the decay rate of the slowest observer mode; 0 on the imaginary axis (where the
+  // computed real part is rounding), never > 0 when it fails.
+  double margin = -max_re;
+  if (!holds) margin = on_axis ? 0.0 : std::min(margin, 0.0) + 0.0;  // + 0.0: no -0
+  report->slowest_time_constant = holds ? 1.0 / min_abs_re : kInf;
+  std::string status;
+  if (rh.marginal)
+    status = "marginal: a zero in the Routh first column (roots on the imaginary axis)";
+  else if (!rh.hurwitz)
+    status = "not Hurwitz: " + std::to_string(rh.sign_changes) +
+             " right-half-plane root(s) (Routh sign changes)";
+  else if (!holds)
+    status = "marginal: a root with |Re| below " + Num(kRootRealTolerance) + " x |root|";
+  else
+    status = "Hurwitz (Routh first column all > 0)";
+  return Make("C1", max_re, margin,
+              status + "; eq. 6 as printed is misprinted; checked p(s) = s^{q+1} + Gamma_0 s^q "
+                       "+ ... + Gamma_q (SPEC 3)");
+}
+
+Criterion CheckGammaBar(const Gains& gains) {
+  // eq. (22), (49), (53): Gamma_bar = Gamma_0 - sum_{j>=1} Gamma_j^2 - 1/2 > 0.
+  double gamma_bar = gains.Gamma.at(0) - 0.5;
+  for (std::size_t j = 1; j < gains.Gamma.size(); ++j) gamma_bar -= gains.Gamma[j] * gains.Gamma[j];
+  return Make("C2", gamma_bar, gamma_bar,
+              "Gamma_bar = Gamma_0 - sum_{j>=1} Gamma_j^2 - 1/2 > 0 (eq. 22, 49, 53)");
+}
+
+Criterion CheckReachingGains(const Gains& gains) {
+  // eq. (25), (49), (53): K > (L^2 + 1)/2.
+  const double bound = (gains.L * gains.L + 1.0) / 2.0;
+  return Make("C3", gains.K, gains.K - bound,
+              "K > (L^2 + 1)/2 = " + Num(bound) + " (eq. 25, 49, 53)");
+}
+
+Criterion CheckPositivity(const Gains& gains, const ChannelModel& model) {
+  // eq. (12)-(14): delta1, delta2, K, L, eta = delta1 F11 + delta2 F21 and Gamma_j all > 0.
+  std::vector<std::pair<std::string, double>> items{
+      {"delta1", gains.delta1}, {"delta2", gains.delta2}, {"K", gains.K}, {"L", gains.L},
+      {"eta", gains.Eta(model.F11, model.F21)}};
+  for (std::size_t j = 0; j < gains.Gamma.size(); ++j)
+    items.emplace_back("Gamma_" + std::to_string(j), gains.Gamma[j]);
+  std::size_t imin = 0;
+  std::string bad;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    if (items[i].second < items[imin].second) imin = i;
+    if (!(items[i].second > 0.0))
+      bad += (bad.empty() ? "" : ", ") + items[i].first + " = " + Num(items[i].second);
+  }
+  const double m = items[imin].second;
+  std::string note = "delta1, delta2, K, L, eta = delta1 F11 + delta2 F21, Gamma_j > 0 "
+                     "(eq. 12-14); smallest: " + items[imin].first + " = " + Num(m);
+  if (!bad.empty()) note += "; not positive: " + bad;
+  return Make("C4", m, m, note);
+}
+
+Criterion CheckPseudoInverse(const Problem& problem, const ChannelModel& model) {
+  // eq. (54): F+ F = 1 for the F+ the observer uses.
+  const double FpF = model.Fp1 * model.F11 + model.Fp2 * model.F21;
+  const double margin = kPseudoInverseTolerance - std::fabs(FpF - 1.0);
+  const std::array<double, 2> P = PseudoInverse(problem.F);
+  const std::string F = Pair(problem.F[0], problem.F[1]);
+  std::string note;
+  if (!problem.Fplus) {
+    note = "F+ = " + TruePseudoInverse(problem.F) + ", the pseudo-inverse of F = " + F +
+           " (F+ F = 1, eq. 54; the printed " + Pair(kPrintedFplus[0], kPrintedFplus[1]) +
+           " is not one)";
+  } else {
+    const std::string stated = "stated F+ = " + Pair(model.Fp1, model.Fp2);
+    const double dist = std::hypot(model.Fp1 - P[0], model.Fp2 - P[1]);
+    if (dist <= kPseudoInverseTolerance * std::hypot(P[0], P[1]))
+      note = stated + " is the pseudo-inverse of F = " + F + " (F+ F = 1, eq. 54)";
+    else if (margin > 0.0)
+      note = stated + " is a left inverse of F = " + F + " (F+ F = 1, all the observer needs) "
+             "but not the pseudo-inverse " + TruePseudoInverse(problem.F) + " (eq. 54)";
+    else
+      note = stated + " is not the pseudo-inverse of F = " + F + ": F+ F = " + Num(FpF) +
+             " != 1; the pseudo-inverse is " + TruePseudoInverse(problem.F) + " (eq. 54)";
+  }
+  return Make("C5", FpF, margin, note);
+}
+
+Criterion CheckAttitude(const Problem& problem, const Gains& gains, int threads) {
+  // Assumption 3: |roll|, |pitch| < pi/2 along the trajectory.
+  const std::string channel(ToString(problem.channel));
+  if (problem.channel != Channel::kRoll && problem.channel != Channel::kPitch)
+    return Make("C6", 0.0, kAttitudeBound,
+                "decoupled mode: roll and pitch stay 0 in the " + channel +
+                    " channel, so |roll|, |pitch| < pi/2 holds (Assumption 3; not simulated)");
+  const std::vector<Metrics> metrics = SimulateBatch(problem.Setup(), {gains}, problem.scenarios,
+                                                     BatchOptions{threads, false});
+  double worst = 0.0;
+  for (std::size_t i = 0; i < metrics.size(); ++i) {
+    if (metrics[i].diverged)
+      return Make("C6", kInf, -kInf,
+                  "the rollout of scenario " + std::to_string(i) + " (" +
+                      std::string(ToString(problem.scenarios[i].family)) + ") diverged at t = " +
+                      Num(metrics[i].diverged_at) + " s, so |" + channel +
+                      "| < pi/2 fails (Assumption 3)");
+    worst = std::max(worst, metrics[i].xa_max_abs);
+  }
+  return Make("C6", worst, kAttitudeBound - worst,
+              "max |" + channel + "| = " + Num(worst) + " rad over " +
+                  std::to_string(metrics.size()) + " simulated scenario(s) (T = " +
+                  Num(problem.sim.T) + " s) < pi/2 (Assumption 3)");
+}
+
+Criterion CheckSampledReachingLaw(const Gains& gains, const SimulationOptions& sim) {
+  // Not in the paper. Inside the boundary layer (sat, tanh: slope 1/phi at 0) the sampled
+  // reaching law is zeta_{k+1} ~ (1 - h (K + L/phi)) zeta_k; with sgn the linear part is K.
+  if (sim.switch_function == SwitchFunction::kSgn) {
+    const double v = gains.K * sim.h;
+    return Make("D1", v, kReachingLawBound - v,
+                "sampled reaching law (not in the paper): K h < 2 for sgn, h = " + Num(sim.h));
+  }
+  const double v = (gains.K + gains.L / sim.phi) * sim.h;
+  return Make("D1", v, kReachingLawBound - v,
+              "sampled reaching law (not in the paper): (K + L/phi) h < 2 for " +
+                  std::string(ToString(sim.switch_function)) + ", h = " + Num(sim.h) +
+                  ", phi = " + Num(sim.phi));
+}
+
+Criterion CheckObserverRadius(const Gains& gains, const SimulationOptions& sim) {
+  const double r = ObserverSpectralRadius(sim, gains);
+  std::string how;
+  switch (sim.quadrature) {
+    case Quadrature::kSimpson:
+      how = "Euler z + simpson: 2-step (even/odd) map, radius square-rooted";
+      break;
+    case Quadrature::kSimpsonWindow:
+      how = "Euler z + simpson-window checked with the simpson 2-step map (the window ring "
+            "would make the state thousands-dimensional)";
+      break;
+    case Quadrature::kTrapezoid:
+      how = "Euler z + trapezoid: 1-step map";
+      break;
+    case Quadrature::kEuler:
+      how = "Euler z + euler: 1-step map";
+      break;
+  }
+  const bool marginal = std::fabs(1.0 - r) <= kRadiusMarginalTolerance;
+  return Make("D2", r, marginal ? 0.0 : 1.0 - r,
+              std::string(marginal ? "marginal (radius 1 to rounding): " : "") +
+                  "spectral radius of the sampled observer's error map < 1 at h = " +
+                  Num(sim.h) + " (not in the paper; " + how + ")");
+}
+
+}  // namespace
+
+// ---- Routh-Hurwitz and roots -------------------------------------------------------------
+
+RouthHurwitzResult RouthHurwitz(const std::vector<double>& coefficients) {
+  ValidateCoefficients(coefficients, "RouthHurwitz");
+  std::vector<double> a = coefficients;
+  if (a[0] < 0.0)
+    for (double& c : a) c = -c;  // same roots, a[0] > 0
+  const std::size_t n = a.size() - 1;
+  const std::size_t width = n / 2 + 2;  // entries per row, plus a zero column to read past
+  std::vector<std::vector<double>> row(n + 1, std::vector<double>(width, 0.0));
+  for (std::size_t i = 0; i <= n; ++i) row[i % 2][i / 2] = a[i];
+
+  RouthHurwitzResult r;
+  r.first_column.assign(n + 1, 0.0);
+  r.first_column[0] = a[0];
+  for (std::size_t i = 1; i <= n; ++i) {
+    std::vector<double>& cur = row[i];
+    if (i >= 2) {
+      const std::vector<double>& p1 = row[i - 1];
+      const std::vector<double>& p2 = row[i - 2];
+      for (std::size_t j = 0; j + 1 < width; ++j) {
+        const double u = p1[0] * p2[j + 1], v = p2[0] * p1[j + 1];
+        const bool zero = std::fabs(u - v) <= kRouthZeroTolerance * (std::fabs(u) + std::fabs(v));
+        cur[j] = zero ? 0.0 : (u - v) / p1[0];
+      }
+    }
+    r.first_column[i] = cur[0];  // as computed (0 where the array degenerates)
+    const bool zero_row = std::all_of(cur.begin(), cur.end(), [](double x) { return x == 0.0; });
+    if (zero_row) {
+      // Roots symmetric about the origin: continue with the derivative of the auxiliary
+      // polynomial of the row above, whose degree is n - i + 1.
+      r.marginal = true;
+      const std::vector<double>& p1 = row[i - 1];
+      const long degree = static_cast<long>(n - i + 1);
+      for (std::size_t j = 0; j < width; ++j) {
+        const long power = degree - 2 * static_cast<long>(j);
+        cur[j] = power > 0 ? p1[j] * static_cast<double>(power) : 0.0;
+      }
+    }
+    if (cur[0] == 0.0) {
+      r.marginal = true;  // the epsilon method: a small positive stand-in
+      double size = 0.0;
+      for (double x : cur) size = std::max(size, std::fabs(x));
+      for (double x : row[i - 1]) size = std::max(size, std::fabs(x));
+      cur[0] = kRouthEpsilon * size;
+    }
+  }
+  double prev = row[0][0];
+  bool all_positive = true;
+  for (std::size_t i = 1; i <= n; ++i) {
+    const double x = row[i][0];
+    if ((x > 0.0) != (prev > 0.0)) ++r.sign_changes;
+    prev = x;
+    all_positive = all_positive && r.first_column[i] > 0.0;
+  }
+  r.hurwitz = all_positive && !r.marginal;
+  return r;
+}
+
+std::vector<std::complex<double>> PolynomialRoots(const std::vector<double>& c) {
+  ValidateCoefficients(c, "PolynomialRoots");
+  const std::size_t n = c.size() - 1;
+  std::vector<std::complex<double>> roots;
+  if (n == 0) return roots;
+  if (n == 1) return {std::complex<double>(-c[1] / c[0], 0.0)};
+  // s = sigma t with sigma = max_i |c_i/c_0|^(1/i) (the roots' scale; Fujiwara's bound is
+  // 2 sigma) makes the companion matrix O(1), which keeps its eigenvalues accurate when the
+  // gains span many decades (Gamma_2 = 1e9 next to 1).
+  double sigma = 0.0;
+  for (std::size_t i = 1; i <= n; ++i)
+    sigma = std::max(sigma, std::pow(std::fabs(c[i] / c[0]), 1.0 / static_cast<double>(i)));
+  if (sigma == 0.0) return std::vector<std::complex<double>>(n, 0.0);  // s^n
+  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n),
+                                            static_cast<Eigen::Index>(n));
+  for (std::size_t i = 1; i <= n; ++i)
+    C(0, static_cast<Eigen::Index>(i - 1)) =
+        -(c[i] / c[0]) / std::pow(sigma, static_cast<double>(i));
+  for (std::size_t i = 1; i < n; ++i)
+    C(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i - 1)) = 1.0;
+  Eigen::EigenSolver<Eigen::MatrixXd> es(C, /*computeEigenvectors=*/false);
+  if (es.info() != Eigen::Success)
+    throw std::runtime_error("PolynomialRoots: eigenvalue iteration failed");
+  for (Eigen::Index i = 0; i < es.eigenvalues().size(); ++i)
+    roots.push_back(sigma * es.eigenvalues()(i));
+  // Rightmost (slowest) first; a conjugate pair with the positive imaginary part first.
+  std::sort(roots.begin(), roots.end(), [](const auto& x, const auto& y) {
+    return x.real() != y.real() ? x.real() > y.real() : x.imag() > y.imag();
+  });
+  return roots;
+}
+
+std::vector<double> ObserverPolynomial(const Gains& gains) {
+  std::vector<double> p{1.0};  // eq. (6) corrected (SPEC 3)
+  p.insert(p.end(), gains.Gamma.begin(), gains.Gamma.end());
+  return p;
+}
+
+// ---- D2 ----------------------------------------------------------------------------------
+
+int ObserverErrorMapPeriod(const SimulationOptions& sim) {
+  return AnalysedRule(sim).kind == Quadrature::kSimpson ? 2 : 1;
+}
+
+Eigen::MatrixXd ObserverStepMap(const SimulationOptions& sim, const Gains& gains, long k) {
+  if (k < 2) throw std::invalid_argument("ObserverStepMap: k must be >= 2 (steady steps)");
+  const GainsT<double> g = ToKernelGains(gains);  // throws for an order the kernel lacks
+  const int q = gains.Order();
+  const QuadratureRule rule = AnalysedRule(sim);
+  const std::vector<Field> fields = LiveFields(rule.kind);
+  const int nf = static_cast<int>(fields.size());
+  const int dim = 1 + q * nf;
+  // With x = 0 and F+ = 0, a = b = 0 the kernel's observer sees g0 = F+ x - z = -z and
+  // advances z by h dhat: exactly g0_{k+1} = g0_k - h dhat_k, the error recursion with d = 0
+  // (with the plant exact, F+ x moves by h F+ f, which cancels in g0).
+  ChannelModel m;
+  m.a = m.b = m.Fp1 = m.Fp2 = 0.0;
+  Eigen::MatrixXd A(dim, dim);
+  for (int c = 0; c < dim; ++c) {
+    DisturbanceObserver<double> obs;
+    obs.Reset(m, 0.0, 0.0, q, rule, nullptr);  // simpson / trapezoid / euler: no ring
+    auto in = [c](int i) { return i == c ? 1.0 : 0.0; };
+    obs.z = -in(0);
+    for (int j = 0; j < q; ++j)
+      for (int f = 0; f < nf; ++f) obs.integral[j].*fields[f] = in(1 + j * nf + f);
+    const double dhat = obs.Estimate(m, 0.0, 0.0, g, q, rule, k);  // eq. (4), (5)
+    obs.Advance(m, 0.0, 0.0, dhat, rule.h);
+    A(0, c) = -obs.z;
+    for (int j = 0; j < q; ++j)
+      for (int f = 0; f < nf; ++f) A(1 + j * nf + f, c) = obs.integral[j].*fields[f];
+  }
+  return A;
+}
+
+Eigen::MatrixXd ObserverErrorMap(const SimulationOptions& sim, const Gains& gains) {
+  const Eigen::MatrixXd even = ObserverStepMap(sim, gains, kObserverSteadyStep);
+  if (ObserverErrorMapPeriod(sim) == 1) return even;
+  return ObserverStepMap(sim, gains, kObserverSteadyStep + 1) * even;
+}
+
+double ObserverSpectralRadius(const SimulationOptions& sim, const Gains& gains) {
+  const double rho = SpectralRadius(ObserverErrorMap(sim, gains));
+  return ObserverErrorMapPeriod(sim) == 2 ? std::sqrt(rho) : rho;
+}
+
+// ---- reports -----------------------------------------------------------------------------
+
+bool StabilityReport::AllHold() const {
+  return std::all_of(criteria.begin(), criteria.end(), [](const Criterion& c) { return c.holds; });
+}
+
+const Criterion* StabilityReport::Find(const std::string& id) const {
+  for (const Criterion& c : criteria)
+    if (c.id == id) return &c;
+  return nullptr;
+}
+
+StabilityReport CheckGains(const Problem& problem, const Gains& gains) {
+  if (gains.Gamma.empty()) throw std::invalid_argument("gains: Gamma is empty");
+  const LoopSetup setup = problem.Setup();
+  StabilityReport report;
+  report.criteria.push_back(CheckHurwitz(gains, &report));
+  report.criteria.push_back(CheckGammaBar(gains));
+  report.criteria.push_back(CheckReachingGains(gains));
+  report.criteria.push_back(CheckPositivity(gains, setup.model));
+  report.criteria.push_back(CheckPseudoInverse(problem, setup.model));
+  report.criteria.push_back(CheckSampledReachingLaw(gains, setup.sim));
+  report.criteria.push_back(CheckObserverRadius(gains, setup.sim));
+  return report;
+}
+
+StabilityReport CheckStability(const Problem& problem, const Gains& gains, int threads) {
+  if (threads < 1) throw std::invalid_argument("CheckStability: threads must be >= 1");
+  StabilityReport report = CheckGains(problem, gains);
+  const auto c5 = std::find_if(report.criteria.begin(), report.criteria.end(),
+                               [](const Criterion& c) { return c.id == "C5"; });
+  report.criteria.insert(c5 + 1, CheckAttitude(problem, gains, threads));
+  return report;
+}
+
+}  // namespace dobtc
