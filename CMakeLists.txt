@@ -9,7 +9,14 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(DOBTC_NATIVE "Compile with -march=native (experiments only; changes nothing numerically)" OFF)
-option(DOBTC_WERROR "Treat warnings as errors (CI)" OFF)
+# -Werror only in CI: on by default when the CI environment variable is set (.ci/run runs the
+# README's own commands, so CI=true is what makes the difference).
+if(DEFINED ENV{CI} AND "$ENV{CI}")
+  set(_dobtc_werror_default ON)
+else()
+  set(_dobtc_werror_default OFF)
+endif()
+option(DOBTC_WERROR "Treat warnings as errors (default: on when CI is set)" ${_dobtc_werror_default})
 option(DOBTC_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(DOBTC_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 
