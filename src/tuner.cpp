@@ -105,17 +105,18 @@ std::vector<Evaluation> TuneContext::EvaluateMany(const std::vector<std::vector<
   std::vector<Evaluation> out = evaluator_.EvaluateMany(gains);
   for (const Evaluation& e : out) {
     Count(1, e);
-    trace.Add(e);
+    trace.Add(e, Elapsed());
   }
   return out;
 }
 
 void TuneContext::Merge(const Trace& trace) {
-  for (const Evaluation& e : trace.points) {
+  for (std::size_t i = 0; i < trace.points.size(); ++i) {
+    const Evaluation& e = trace.points[i];
     if (Better(e, incumbent_)) incumbent_ = e;
     HistoryRow r;
     r.evaluation = static_cast<long>(history_.size()) + 1;
-    r.elapsed = Elapsed();
+    r.elapsed = trace.times[i];
     r.stage = trace.stage;
     r.cost = e.cost;
     r.feasible = e.feasible;
@@ -156,7 +157,7 @@ TuneSummary Tune(const Problem& problem, const TuneOptions& options) {
   out.seed = options.seed;
   out.baseline = evaluator.Baseline();
   {
-    internal::Trace t{"baseline", {}, false, {}};
+    internal::Trace t("baseline");
     t.Add(evaluator.Baseline());
     ctx.Merge(t);
     if (!space.Contains(problem.baseline)) ctx.DropIncumbent();
@@ -167,14 +168,14 @@ TuneSummary Tune(const Problem& problem, const TuneOptions& options) {
 
   auto run_nlopt = [&](Algorithm a, const std::vector<double>& start, long evals,
                        std::uint64_t seed, const std::string& stage) {
-    internal::Trace t{stage, {}, false, {}};
+    internal::Trace t(stage);
     ctx.SetStage(stage);
     internal::RunNloptStage(ctx, a, start, evals, seed, t);
     ctx.Merge(t);
     out.stages.push_back(stage + ": " + std::to_string(t.points.size()) + " evaluations");
   };
   auto run_ceres = [&](const Gains& start, long evals) {
-    internal::Trace t{"ceres", {}, false, {}};
+    internal::Trace t("ceres");
     ctx.SetStage("ceres");
     std::string msg;
     internal::RunCeresStage(ctx, start, evals, t, &msg);
@@ -225,7 +226,7 @@ TuneSummary Tune(const Problem& problem, const TuneOptions& options) {
       run_ceres(problem.baseline, budget);
       break;
     case Algorithm::kRandom: {
-      internal::Trace t{"random", {}, false, {}};
+      internal::Trace t("random");
       ctx.SetStage("random");
       internal::RunRandomStage(ctx, budget, options.seed, t);
       ctx.Merge(t);

@@ -43,3 +43,10 @@ add_test(NAME cli.check.json_stdout
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.check.json_stdout PROPERTIES
   PASS_REGULAR_EXPRESSION "\"all_hold\": true")
+
+# dobtc bench --quick: every section present, every plot referenced exists and is non-empty.
+add_test(NAME cli.bench.quick
+  COMMAND ${CMAKE_COMMAND} -DDOBTC=$<TARGET_FILE:dobtc_cli> -DOUT=${CMAKE_BINARY_DIR}/bench-quick
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_bench_report.cmake
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.bench.quick PROPERTIES TIMEOUT 300 LABELS "slow")

@@ -60,7 +60,7 @@ Evaluation RunStage(Algorithm a, const Gains& start, long budget, double limit =
   TuneOptions opt;
   opt.budget = budget;
   internal::TuneContext ctx(f, space, opt);
-  internal::Trace t{"test", {}, false, {}};
+  internal::Trace t("test");
   if (a == Algorithm::kRandom)
     internal::RunRandomStage(ctx, budget, 7, t);
   else

@@ -29,13 +29,16 @@ inline bool Better(const Evaluation& a, const Evaluation& b) {
 
 /// The points one stage or start evaluated, in order.
 struct Trace {
+  explicit Trace(std::string name = "") : stage(std::move(name)) {}
   std::string stage;
   std::vector<Evaluation> points;
   bool has_best = false;
   Evaluation best;
+  std::vector<double> times;  ///< [s] since the run started, per point
 
-  void Add(const Evaluation& e) {
+  void Add(const Evaluation& e, double elapsed = 0.0) {
     points.push_back(e);
+    times.push_back(elapsed);
     if (!has_best || Better(e, best)) {
       best = e;
       has_best = true;
@@ -75,7 +78,7 @@ class TuneContext {
   Evaluation Evaluate(const std::vector<double>& u, Trace& trace) {
     Evaluation e = evaluator_.Evaluate(space_.ToGains(u));
     Count(1, e);
-    trace.Add(e);
+    trace.Add(e, Elapsed());
     return e;
   }
   /// Counts work done outside Evaluate (e.g. Ceres's autodiff rollouts) against the budget.
