@@ -47,4 +47,22 @@ nlohmann::ordered_json GainsToOrderedJson(const Gains& g) {
   return j;
 }
 
+nlohmann::ordered_json JsonNumber(double x) {
+  return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr);
+}
+
+nlohmann::ordered_json CriteriaToJson(const std::vector<Criterion>& criteria) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
+  for (const Criterion& k : criteria) {
+    nlohmann::ordered_json e;
+    e["id"] = k.id;
+    e["holds"] = k.holds;
+    e["value"] = JsonNumber(k.value);
+    e["margin"] = JsonNumber(k.margin);
+    e["note"] = k.note;
+    out.push_back(e);
+  }
+  return out;
+}
+
 }  // namespace dobtc

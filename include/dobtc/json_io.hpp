@@ -9,11 +9,16 @@
 #include "dobtc/disturbance.hpp"
 #include "dobtc/gains.hpp"
 #include "dobtc/metrics.hpp"
+#include "dobtc/stability.hpp"
 
 namespace dobtc {
 
 nlohmann::ordered_json MetricsToJson(const Metrics& m);
 nlohmann::ordered_json DisturbanceToJson(const Disturbance& d);
 nlohmann::ordered_json GainsToOrderedJson(const Gains& g);
+/// A JSON number, or null where JSON has none (a diverged rollout's inf).
+nlohmann::ordered_json JsonNumber(double x);
+/// [{"id", "holds", "value", "margin", "note"}, ...] (SPEC 9, `check --json`).
+nlohmann::ordered_json CriteriaToJson(const std::vector<Criterion>& criteria);
 
 }  // namespace dobtc

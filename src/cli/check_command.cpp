@@ -57,30 +57,16 @@ std::string GainsLine(const Gains& g) {
   return s + "]";
 }
 
-/// A JSON number, or null where JSON has none (a diverged rollout's inf).
-nlohmann::ordered_json Number(double x) {
-  return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr);
-}
-
 nlohmann::ordered_json ReportJson(const Checked& c) {
   nlohmann::ordered_json j;
   j["problem"] = c.problem.name;
   j["channel"] = std::string(ToString(c.problem.channel));
   j["gains"] = GainsToOrderedJson(c.gains);
-  j["criteria"] = nlohmann::ordered_json::array();
-  for (const Criterion& k : c.report.criteria) {
-    nlohmann::ordered_json e;
-    e["id"] = k.id;
-    e["holds"] = k.holds;
-    e["value"] = Number(k.value);
-    e["margin"] = Number(k.margin);
-    e["note"] = k.note;
-    j["criteria"].push_back(e);
-  }
+  j["criteria"] = CriteriaToJson(c.report.criteria);
   j["observer_roots"] = nlohmann::ordered_json::array();
   for (const auto& r : c.report.observer_roots)
     j["observer_roots"].push_back(nlohmann::ordered_json::array({r.real(), r.imag()}));
-  j["slowest_time_constant"] = Number(c.report.slowest_time_constant);
+  j["slowest_time_constant"] = JsonNumber(c.report.slowest_time_constant);
   j["all_hold"] = c.report.AllHold();
   return j;
 }

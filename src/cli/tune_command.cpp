@@ -42,14 +42,11 @@ struct TuneArgs {
 nlohmann::ordered_json PointJson(const Problem& p, const Evaluation& e, int threads) {
   nlohmann::ordered_json j;
   j["gains"] = GainsToOrderedJson(e.gains);
-  j["cost"] = std::isfinite(e.cost) ? nlohmann::ordered_json(e.cost) : nlohmann::ordered_json(nullptr);
+  j["cost"] = JsonNumber(e.cost);
   j["feasible"] = e.feasible;
   j["max_violation"] = e.max_violation;
   const StabilityReport r = CheckStability(p, e.gains, threads);
-  j["criteria"] = nlohmann::ordered_json::array();
-  for (const Criterion& c : r.criteria)
-    j["criteria"].push_back({{"id", c.id}, {"holds", c.holds}, {"value", c.value},
-                             {"margin", c.margin}, {"note", c.note}});
+  j["criteria"] = CriteriaToJson(r.criteria);
   j["scenarios"] = nlohmann::ordered_json::array();
   for (std::size_t s = 0; s < e.metrics.size(); ++s)
     j["scenarios"].push_back({{"family", std::string(ToString(p.scenarios[s].family))},
@@ -129,7 +126,7 @@ int RunTune(const TuneArgs& a) {
   j["found_feasible"] = s.found_feasible;
   j["constraints"] = std::string(ToString(problem.search.constraints));
   const double ratio = s.best.cost / s.baseline.cost;
-  j["objective_ratio"] = std::isfinite(ratio) ? nlohmann::ordered_json(ratio) : nlohmann::ordered_json(nullptr);
+  j["objective_ratio"] = JsonNumber(ratio);
   j["stages"] = s.stages;
   j["baseline"] = PointJson(problem, s.baseline, a.threads);
   j["tuned"] = PointJson(problem, s.best, a.threads);
