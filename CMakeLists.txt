@@ -57,7 +57,19 @@ add_library(dobtc
   src/tuner.cpp
   src/nlopt_driver.cpp
   src/ceres_refine.cpp
+  src/report/report.cpp
+  src/report/gnuplot.cpp
+  src/report/kernel_section.cpp
+  src/report/quadrature_section.cpp
+  src/report/reproduction_section.cpp
+  src/report/tuning_section.cpp
+  src/report/algorithms_section.cpp
+  src/report/machine_section.cpp
 )
+# The benchmark report's machine section prints how the library was built (dobtc bench).
+string(TOUPPER "${CMAKE_BUILD_TYPE}" DOBTC_BUILD_TYPE_UPPER)
+set_source_files_properties(src/report/machine_section.cpp PROPERTIES COMPILE_DEFINITIONS
+  "DOBTC_CXX_COMPILER=\"${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}\";DOBTC_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\";DOBTC_CXX_FLAGS=\"${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${DOBTC_BUILD_TYPE_UPPER}} -ffp-contract=off $<$<BOOL:${DOBTC_NATIVE}>:-march=native> ${OpenMP_CXX_FLAGS}\"")
 target_include_directories(dobtc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(dobtc

@@ -1,7 +1,9 @@
 // The 32 paper presets (Tables 2-5, sgn and sat columns, K = 25) against the metrics of an
 // independent implementation of SPEC 1-6 (tests/support/paper-presets.json, copied from
-// shared/reference). Tolerances are the reference's own statement: 1e-6 relative with sat;
-// 1e-4 with sgn, whose chattering amplifies rounding differences (1e-2 for tv_per_s).
+// shared/reference). The reference allows 1e-6 relative with sat and 1e-4 with sgn (1e-2 for
+// tv_per_s), for implementations whose rounding differs; SPEC asks for about 1e-9. This
+// kernel agrees to 2.5e-11 (sat) and 6e-12 (sgn) relative (measured), so the test holds it
+// to SPEC's 1e-9 (1e-8 for sgn, whose chattering amplifies any rounding change).
 
 #include <cmath>
 
@@ -30,8 +32,7 @@ TEST(PaperPresets, ReproduceTheIndependentImplementation) {
     ASSERT_FALSE(m.diverged) << what;
     for (const auto& [name, value] : c["metrics"].items()) {
       const double expected = value.get<double>();
-      double rel = sw == "sat" ? 1e-6 : 1e-4;
-      if (sw == "sgn" && name == "tv_per_s") rel = 1e-2;
+      const double rel = sw == "sat" ? 1e-9 : 1e-8;
       EXPECT_NEAR(m.Get(name), expected, rel * std::fabs(expected)) << what << " " << name;
       ++checked;
     }

@@ -32,7 +32,10 @@ struct StepSample {
 template <typename T, typename D, typename Sink>
 DOBTC_INLINE long RunClosedLoop(const LoopSetup& setup, const GainsT<T>& gains, int q,
                                 const DisturbanceCoefficients<D>& dist, T* ring, Sink& sink) {
-  const ChannelModel& m = setup.model;
+  // Copies, not references: the sink's stores (doubles) could otherwise alias them, and the
+  // compiler would reload every constant after each store.
+  const ChannelModel m = setup.model;
+  const Reference reference = setup.reference;
   const double h = setup.sim.h;
   const long N = setup.sim.Steps();
   const QuadratureRule rule = setup.sim.Rule();
@@ -47,7 +50,7 @@ DOBTC_INLINE long RunClosedLoop(const LoopSetup& setup, const GainsT<T>& gains, 
   for (; k < N; ++k) {
     const double t = static_cast<double>(k) * h;
     const double t_next = static_cast<double>(k + 1) * h;  // the stage time t_k + h
-    const ReferenceSample r = setup.reference(t);
+    const ReferenceSample r = reference(t);
     const T dhat = observer.Estimate(m, xa, xb, gains, q, rule, k);
     const ControlOutput<T> u = SlidingModeControl(m, xa, xb, r, dhat, gains, eta, sw);
     const D d_mid = dist(t + h / 2.0);

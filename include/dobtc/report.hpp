@@ -1,0 +1,55 @@
+#pragma once
+/// \file report.hpp
+/// The benchmark report (`dobtc bench`, issue 5): DIR/report.md with its tables, its plots
+/// (PNG, rendered by gnuplot from a script file DIR/<plot>.gp and its data DIR/<plot>.dat),
+/// the raw data as CSV/JSON in DIR, and DIR/report.json with the headline numbers.
+///
+/// Sections (each a `## N. Title` heading in report.md):
+///   1. Kernel throughput: channel-steps/s, scalar vs batch path, 1 and 2 threads; cost against
+///      the horizon N, the observer order q and the quadrature; a naive O(N^2) Simpson that
+///      re-sums the whole history every step, against the O(1) running accumulator.
+///   2. The paper's "integrator-free" claim, measured: est_rms and ITAE per quadrature x
+///      family x channel at the paper's gains (the sgn presets).
+///   3. Paper reproduction (Figs. 6-33): tracking, disturbance vs estimate, control input with
+///      sgn vs sat, one multi-panel figure per channel and family.
+///   4. Tuning results: the 32 paper presets and the 4 robust problems, baseline vs tuned
+///      (pipeline, seed 1), convergence plots.
+///   5. Algorithms compared at equal evaluation budgets, several seeds.
+///   6. Machine and build.
+///
+/// Every file is written atomically (atomic_file.hpp); report.md is written last. Problem
+/// files are read from `problems_dir` (problems/paper/*.toml, problems/robust/*.toml).
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace dobtc {
+
+struct BenchOptions {
+  bool quick = false;              ///< a smoke-sized run (< 2 minutes): see BenchQuickHelp()
+  std::string out_dir = "results/paper-benchmark";
+  std::string problems_dir = "problems";  ///< holds paper/ and robust/
+  std::string command_line;        ///< printed at the top of report.md ("dobtc bench ...")
+  std::string gnuplot = "gnuplot"; ///< the gnuplot executable
+  std::vector<int> sections{1, 2, 3, 4, 5, 6};  ///< which sections to run (others: skipped)
+  /// One line per step ("[bench 4/6] tuning roll-parabolic-sat (7/32)"); default: stderr.
+  std::function<void(const std::string&)> progress;
+};
+
+struct BenchResult {
+  std::string report_path;               ///< DIR/report.md
+  std::vector<std::string> missing_plots;  ///< plots that could not be rendered
+  std::string gnuplot_problem;           ///< why (empty if gnuplot ran fine)
+  double wall_time = 0;                  ///< [s]
+};
+
+/// Runs the selected sections and writes the report. Throws InputError if a problem file
+/// is missing or invalid, std::runtime_error if a file cannot be written. A missing gnuplot
+/// is not an exception: the report says so and BenchResult::missing_plots lists the plots.
+BenchResult RunBenchmarkReport(const BenchOptions& options);
+
+/// The sections and what --quick changes, for `dobtc bench --help`.
+std::string BenchHelp();
+
+}  // namespace dobtc

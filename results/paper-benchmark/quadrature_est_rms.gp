@@ -1,0 +1,17 @@
+# est_rms per quadrature, family and channel
+# Rendered by `dobtc bench`: cd results/paper-benchmark && gnuplot quadrature_est_rms.gp
+set terminal pngcairo size 800,500 font 'Sans,9' noenhanced
+set output 'quadrature_est_rms.png.tmp'
+set style data histograms
+set style histogram clustered gap 1
+set style fill solid 0.75 border -1
+set logscale y
+set grid y
+set xtics rotate by -45 font ',8'
+set key below horizontal font ',8'
+set datafile missing 'NaN'
+set title 'Disturbance estimation error est_rms (paper gains, sgn)'
+set ylabel 'est_rms (log)'
+plot 'quadrature.dat' using 2:xtic(1) title 'simpson' lc rgb '#4477aa', '' using 3 title 'simpson-window n=1000' lc rgb '#66ccee', '' using 4 title 'trapezoid' lc rgb '#ee6677', '' using 5 title 'euler' lc rgb '#ccbb44'
+
+unset output

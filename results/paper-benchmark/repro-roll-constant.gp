@@ -1,0 +1,22 @@
+# Roll, constant disturbance (cf. paper Figs. 6, 9, 7-8)
+# Rendered by `dobtc bench`: cd results/paper-benchmark && gnuplot repro-roll-constant.gp
+set terminal pngcairo size 800,760 font 'Sans,9' noenhanced
+set output 'repro-roll-constant.png.tmp'
+set datafile separator ','
+set multiplot layout 3,1 title 'Roll, constant disturbance (cf. paper Figs. 6, 9, 7-8)'
+set grid
+set key outside right top font ',8'
+set lmargin 10
+set rmargin 21
+set ylabel 'xa [rad]'
+plot 'repro-roll-constant.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb 'black' title 'r', '' every ::1 using 1:3 with lines lw 1.5 lc rgb '#cc3311' title 'xa (sgn)', '' every ::1 using 1:4 with lines lw 1.5 lc rgb '#0077bb' title 'xa (sat)'
+set ylabel 'd, dhat'
+plot 'repro-roll-constant.csv' every ::1 using 1:5 with lines lw 2 lc rgb 'black' title 'd', '' every ::1 using 1:6 with lines lw 1.2 dt 2 lc rgb '#cc3311' title 'dhat (sgn)', '' every ::1 using 1:7 with lines lw 1.2 dt 4 lc rgb '#0077bb' title 'dhat (sat)'
+set ylabel 'U'
+set xlabel 't [s]'
+set yrange [-13.0503:12.9985]
+set label 1 'initial transient clipped: peak |U| = 127' at graph 0.02, graph 0.92 font ',8'
+plot 'repro-roll-constant.csv' every ::1 using 1:10:11 with filledcurves fs transparent solid 0.35 noborder lc rgb '#cc3311' title 'U sgn (range)', '' every ::1 using 1:12:13 with filledcurves fs transparent solid 0.35 noborder lc rgb '#0077bb' title 'U sat (range)', '' every ::1 using 1:9 with lines lw 1 lc rgb '#0077bb' title 'U (sat)'
+unset multiplot
+
+unset output

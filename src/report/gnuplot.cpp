@@ -1,0 +1,125 @@
+// Plots of the benchmark report: gnuplot run on a script file written next to its data.
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+
+#include "dobtc/atomic_file.hpp"
+#include "report/report_internal.hpp"
+
+namespace dobtc::report {
+namespace {
+
+std::string ShQuote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) {
+    if (c == '\'')
+      out += "'\\''";
+    else
+      out += c;
+  }
+  return out + "'";
+}
+
+/// Runs a shell command, returns (exit status, combined output).
+std::pair<int, std::string> Capture(const std::string& cmd) {
+  std::string out;
+  std::FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
+  if (!p) return {-1, "popen failed"};
+  char buf[512];
+  while (std::fgets(buf, sizeof buf, p)) out += buf;
+  const int st = ::pclose(p);
+  const int rc = (st != -1 && WIFEXITED(st)) ? WEXITSTATUS(st) : -1;
+  return {rc, out};
+}
+
+std::string FirstLine(const std::string& s) {
+  std::string line = s.substr(0, s.find('\n'));
+  while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();
+  return line;
+}
+
+}  // namespace
+
+std::string GpQuote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) {
+    if (c == '\'')
+      out += "''";
+    else
+      out += c;
+  }
+  return out + "'";
+}
+
+Context::Context(const BenchOptions& options, int total_sections)
+    : options_(options), total_sections_(total_sections) {
+  if (!options_.progress)
+    options_.progress = [](const std::string& line) { std::cerr << line << std::endl; };
+  const std::string gp = ShQuote(options_.gnuplot);
+  auto [rc, version] = Capture(gp + " --version");
+  if (rc != 0) {
+    gnuplot_problem_ = "gnuplot not found (`" + options_.gnuplot +
+                       " --version` failed: " + FirstLine(version) +
+                       "); install gnuplot (e.g. apt-get install gnuplot-nox) and rerun";
+    return;
+  }
+  gnuplot_version_ = FirstLine(version);
+  auto [rc2, msg] = Capture(gp + " -e " + ShQuote("set terminal pngcairo"));
+  if (rc2 != 0 || msg.find("unknown") != std::string::npos) {
+    gnuplot_problem_ = gnuplot_version_ + " has no pngcairo terminal (" + FirstLine(msg) + ")";
+    return;
+  }
+  gnuplot_ok_ = true;
+}
+
+void Context::Progress(int section, const std::string& what) const {
+  options_.progress("[bench " + std::to_string(section) + "/" + std::to_string(total_sections_) +
+                    "] " + what);
+}
+
+void Context::Write(const std::string& file, const std::string& content) const {
+  WriteFileAtomically((std::filesystem::path(Dir()) / file).string(), content);
+}
+
+std::string Context::Plot(const std::string& name, const std::string& title,
+                          const std::string& body, int width, int height) {
+  namespace fs = std::filesystem;
+  const std::string png = name + ".png";
+  const std::string tmp = name + ".png.tmp";
+  std::ostringstream script;
+  script << "# " << title << "\n"
+         << "# Rendered by `dobtc bench`: cd " << Dir() << " && gnuplot " << name << ".gp\n"
+         << "set terminal pngcairo size " << width << "," << height
+         << " font 'Sans,9' noenhanced\n"
+         << "set output " << GpQuote(tmp) << "\n"
+         << body << "\nunset output\n";
+  Write(name + ".gp", script.str());
+  const std::string md = "![" + title + "](" + png + ")\n";
+  if (!gnuplot_ok_) {
+    missing_plots_.push_back(png);
+    return md + "\n*(plot not rendered: " + gnuplot_problem_ + ")*\n";
+  }
+  const fs::path dir(Dir());
+  const auto [rc, log] = Capture("cd " + ShQuote(Dir()) + " && " + ShQuote(options_.gnuplot) +
+                                 " " + ShQuote(name + ".gp"));
+  std::error_code ec;
+  const auto size = fs::file_size(dir / tmp, ec);
+  if (rc != 0 || ec || size == 0) {
+    fs::remove(dir / tmp, ec);
+    missing_plots_.push_back(png);
+    const std::string why = "gnuplot failed on " + name + ".gp: " + FirstLine(log);
+    options_.progress("dobtc bench: " + why);
+    return md + "\n*(plot not rendered: " + why + ")*\n";
+  }
+  fs::rename(dir / tmp, dir / png, ec);
+  if (ec) throw std::runtime_error((dir / png).string() + ": cannot rename into place");
+  return md;
+}
+
+}  // namespace dobtc::report

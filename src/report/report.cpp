@@ -1,0 +1,323 @@
+// dobtc bench: the benchmark report (report.hpp). Runs the sections in order and writes
+// DIR/report.json and, last, DIR/report.md.
+
+#include "dobtc/report.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "dobtc/errors.hpp"
+#include "report/report_internal.hpp"
+
+namespace dobtc {
+namespace report {
+
+// ---- tables and numbers ----------------------------------------------------------------------
+
+Table::Table(std::vector<std::string> header, std::string align)
+    : header_(std::move(header)), align_(std::move(align)) {
+  if (align_.empty()) align_ = "l" + std::string(header_.size() > 0 ? header_.size() - 1 : 0, 'r');
+}
+
+std::string Table::Markdown() const {
+  std::string out = "|";
+  for (const auto& h : header_) out += " " + h + " |";
+  out += "\n|";
+  for (std::size_t i = 0; i < header_.size(); ++i)
+    out += (i < align_.size() && align_[i] == 'r') ? "---:|" : ":---|";
+  out += "\n";
+  for (const auto& r : rows_) {
+    out += "|";
+    for (const auto& c : r) out += " " + c + " |";
+    out += "\n";
+  }
+  return out;
+}
+
+namespace {
+std::string CsvCell(const std::string& s) {
+  std::string c = s;
+  // Markdown decoration is not data.
+  c.erase(std::remove(c.begin(), c.end(), '*'), c.end());
+  c.erase(std::remove(c.begin(), c.end(), '`'), c.end());
+  if (c.find_first_of(",\"\n") == std::string::npos) return c;
+  std::string q = "\"";
+  for (char ch : c) q += (ch == '"') ? std::string("\"\"") : std::string(1, ch);
+  return q + "\"";
+}
+}  // namespace
+
+std::string Table::Csv() const {
+  std::string out;
+  for (std::size_t i = 0; i < header_.size(); ++i) out += (i ? "," : "") + CsvCell(header_[i]);
+  out += "\n";
+  for (const auto& r : rows_) {
+    for (std::size_t i = 0; i < r.size(); ++i) out += (i ? "," : "") + CsvCell(r[i]);
+    out += "\n";
+  }
+  return out;
+}
+
+std::string Fmt(double v, int digits) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+  return buf;
+}
+
+std::string Fixed(double v, int decimals) {
+  if (!std::isfinite(v)) return Fmt(v);
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+
+Json Num(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
+
+double SecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+double MinSecondsPerCall(const std::function<void()>& fn, int reps, double min_rep_seconds) {
+  using Clock = std::chrono::steady_clock;
+  // Warm-up call, which also calibrates how many calls make one repetition.
+  auto t0 = Clock::now();
+  fn();
+  const double first = SecondsSince(t0);
+  long inner = 1;
+  if (first < min_rep_seconds)
+    inner = std::max(1L, static_cast<long>(std::ceil(min_rep_seconds / std::max(first, 1e-9))));
+  double best = first;  // counts as a repetition only if nothing better comes
+  for (int r = 0; r < reps; ++r) {
+    t0 = Clock::now();
+    for (long i = 0; i < inner; ++i) fn();
+    best = std::min(best, SecondsSince(t0) / static_cast<double>(inner));
+  }
+  return best;
+}
+
+std::vector<double> MinSecondsPerCallInterleaved(const std::vector<std::function<void()>>& fns,
+                                                 int reps, double min_rep_seconds) {
+  using Clock = std::chrono::steady_clock;
+  std::vector<long> inner(fns.size(), 1);
+  std::vector<double> best(fns.size());
+  for (std::size_t i = 0; i < fns.size(); ++i) {
+    const auto t0 = Clock::now();
+    fns[i]();
+    best[i] = SecondsSince(t0);
+    if (best[i] < min_rep_seconds)
+      inner[i] = std::max(1L, static_cast<long>(std::ceil(min_rep_seconds / std::max(best[i], 1e-9))));
+  }
+  for (int r = 0; r < reps; ++r)
+    for (std::size_t i = 0; i < fns.size(); ++i) {
+      const auto t0 = Clock::now();
+      for (long k = 0; k < inner[i]; ++k) fns[i]();
+      best[i] = std::min(best[i], SecondsSince(t0) / static_cast<double>(inner[i]));
+    }
+  return best;
+}
+
+const std::vector<std::string>& ChannelNamesList() {
+  static const std::vector<std::string> v{"roll", "pitch", "yaw", "altitude"};
+  return v;
+}
+const std::vector<std::string>& FamilyNamesList() {
+  static const std::vector<std::string> v{"constant", "ramp", "parabolic", "chirp"};
+  return v;
+}
+
+PaperFigures FiguresOf(const std::string& channel, const std::string& family) {
+  // Figs. 6-12 roll, 13-19 pitch, 20-26 yaw, 27-33 altitude: tracking, U sgn, U sat, then the
+  // estimates of the constant, ramp, parabolic and chirp disturbances.
+  const auto& ch = ChannelNamesList();
+  const auto& fa = FamilyNamesList();
+  const int c = static_cast<int>(std::find(ch.begin(), ch.end(), channel) - ch.begin());
+  const int f = static_cast<int>(std::find(fa.begin(), fa.end(), family) - fa.begin());
+  const int base = 6 + 7 * c;
+  return {base, base + 1, base + 2, base + 3 + f};
+}
+
+std::string Context::PaperPreset(const std::string& stem) const {
+  return (std::filesystem::path(options_.problems_dir) / "paper" / (stem + ".toml")).string();
+}
+std::string Context::RobustProblem(const std::string& stem) const {
+  return (std::filesystem::path(options_.problems_dir) / "robust" / (stem + ".toml")).string();
+}
+
+}  // namespace report
+
+// ---- the run ---------------------------------------------------------------------------------
+
+namespace {
+
+const char* const kTitles[6] = {
+    "Kernel throughput",
+    "The paper's \"integrator-free\" claim, measured",
+    "Paper reproduction (Figs. 6-33)",
+    "Tuning results",
+    "Algorithms compared",
+    "Machine and build",
+};
+const char* const kKeys[6] = {"kernel", "quadrature", "reproduction", "tuning", "algorithms",
+                              "machine"};
+
+}  // namespace
+
+std::string BenchHelp() {
+  return "Writes DIR/report.md (tables in markdown), its plots DIR/*.png (gnuplot, from the\n"
+         "scripts DIR/*.gp and data DIR/*.dat), the raw data DIR/*.csv / *.json and the headline\n"
+         "numbers DIR/report.json. Run it from the repository root (problems/ is read). Sections:\n"
+         "  1. Kernel throughput: channel-steps/s, scalar vs batch path, 1 and 2 threads (roll,\n"
+         "     parabolic, sgn, q = 2, simpson, h = 1e-4, T = 10 s); cost per step against the\n"
+         "     horizon N, the observer order q and the quadrature; a naive Simpson that re-sums\n"
+         "     the whole history every step (O(N^2)) against the O(1) accumulator.\n"
+         "  2. The paper's \"integrator-free\" claim: est_rms and ITAE per quadrature (simpson,\n"
+         "     simpson-window n = 1000, trapezoid, euler) x family x channel, paper gains (sgn).\n"
+         "  3. Paper reproduction (Figs. 6-33): per channel and family, tracking xa vs r,\n"
+         "     d vs dhat, control U with sgn vs sat (the two presets).\n"
+         "  4. Tuning: the 32 paper presets and the 4 robust problems, baseline vs tuned\n"
+         "     (pipeline, budget 3000, seed 1, 2 threads), convergence plots. The slow part.\n"
+         "  5. Algorithms compared: every --algorithm and random search at equal budgets\n"
+         "     (1000 evaluations) on roll-parabolic-sat, altitude-ramp-sat, yaw-chirp-sgn,\n"
+         "     seeds 1-3 (the deterministic local methods cobyla, auglag-bobyqa, ceres once);\n"
+         "     best feasible cost against evaluations.\n"
+         "  6. Machine and build: CPU, cores, compiler, flags, ISA clone, commit, date.\n"
+         "--quick (a smoke run, under 2 minutes): fewer timing repetitions and a shorter naive\n"
+         "Simpson sweep; tuning budget 60 on 4 presets (one per channel) and 1 robust problem;\n"
+         "algorithms with budget 60 on 1 preset and 1 seed; section 3 keeps every 200th sample\n"
+         "of its curves (full: every 50th). Sections 2 and 6 are the same.\n"
+         "Full run: about 10 minutes on 2 cores (most of it section 4). Exit 1 if a plot could\n"
+         "not be rendered (e.g. gnuplot missing: the report says so); exit 2 on bad input.";
+}
+
+BenchResult RunBenchmarkReport(const BenchOptions& options) {
+  namespace fs = std::filesystem;
+  using report::Context;
+  using report::Json;
+  const auto start = std::chrono::steady_clock::now();
+  if (!fs::is_directory(fs::path(options.problems_dir) / "paper"))
+    throw InputError(options.problems_dir, 0, "",
+                     "no paper/ presets in this directory; run from the repository root or "
+                     "pass --problems DIR");
+  for (int s : options.sections)
+    if (s < 1 || s > 6) throw InputError("--sections", 0, "", "sections are 1..6");
+  if (options.out_dir.empty()) throw InputError("--out", 0, "", "must not be empty");
+  {
+    std::error_code ec;
+    fs::create_directories(options.out_dir, ec);
+    if (ec) throw std::runtime_error(options.out_dir + ": cannot create directory: " + ec.message());
+  }
+
+  Context ctx(options, 6);
+  if (!ctx.GnuplotOk())
+    ctx.Message("dobtc bench: warning: " + ctx.GnuplotProblem() +
+                        "; the report is written, its plots are listed as missing");
+
+  const std::string commit = report::GitCommit();
+  const std::string date = report::UtcNow();
+  const std::string command =
+      options.command_line.empty()
+          ? std::string("dobtc bench") + (options.quick ? " --quick" : "") + " --out " +
+                options.out_dir
+          : options.command_line;
+
+  std::vector<std::string> md(6);
+  std::string snippets;
+  Json headline = Json::object();
+  headline["generated_by"] = command;
+  headline["quick"] = options.quick;
+  headline["date_utc"] = date;
+  headline["commit"] = commit;
+  std::vector<std::pair<std::string, double>> times;
+  auto selected = [&](int n) {
+    return std::find(options.sections.begin(), options.sections.end(), n) !=
+           options.sections.end();
+  };
+  for (int n = 1; n <= 6; ++n) {
+    const std::string heading = "## " + std::to_string(n) + ". " + kTitles[n - 1];
+    if (!selected(n)) {
+      md[n - 1] = heading + "\n\n*Skipped in this run (not selected with --sections).*\n";
+      continue;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    report::Section s;
+    switch (n) {
+      case 1: s = report::KernelSection(ctx); break;
+      case 2: s = report::QuadratureSection(ctx); break;
+      case 3: s = report::ReproductionSection(ctx); break;
+      case 4: s = report::TuningSection(ctx); break;
+      case 5: s = report::AlgorithmsSection(ctx); break;
+      case 6: s = report::MachineSection(ctx, times); break;
+    }
+    const double secs = report::SecondsSince(t0);
+    times.emplace_back(kTitles[n - 1], secs);
+    md[n - 1] = s.markdown;
+    if (!s.snippet.empty()) snippets += s.snippet + "\n";
+    s.headline["section_seconds"] = secs;
+    headline[kKeys[n - 1]] = s.headline;
+  }
+
+  BenchResult result;
+  result.wall_time = report::SecondsSince(start);
+  result.missing_plots = ctx.MissingPlots();
+  result.gnuplot_problem = ctx.GnuplotProblem();
+  headline["wall_time_s"] = result.wall_time;
+  headline["missing_plots"] = result.missing_plots;
+
+  std::ostringstream out;
+  out << "# dobtc benchmark report" << (options.quick ? " (quick)" : "") << "\n\n"
+      << "Generated by `" << command << "` (from the repository root; problem files from `"
+      << options.problems_dir << "/`), " << date << ", commit " << commit << ", "
+      << report::Fixed(result.wall_time, 0) << " s.\n\n";
+  if (options.quick)
+    out << "**Quick run**: small budgets and few presets, for a smoke test; the numbers of "
+           "sections 1, 4 and 5 are not the reference ones (see `results/paper-benchmark/`).\n\n";
+  if (!result.missing_plots.empty())
+    out << "**Warning**: " << result.missing_plots.size()
+        << " plot(s) could not be rendered: " << ctx.GnuplotProblem() << "\n\n";
+  out << "Raw data: the `.csv` / `.json` files next to this report; every plot has its gnuplot "
+         "script (`.gp`) and data (`.dat`), so `gnuplot NAME.gp` in this directory redraws it. "
+         "Headline numbers: `report.json`.\n\n";
+  for (int n = 1; n <= 6; ++n) {
+    std::string anchor = std::to_string(n) + "-" + kTitles[n - 1];
+    std::string slug;
+    for (char c : anchor) {
+      if (std::isalnum(static_cast<unsigned char>(c)))
+        slug += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+      else if (c == ' ' || c == '-')
+        slug += '-';
+    }
+    out << n << ". [" << kTitles[n - 1] << "](#" << slug << ")\n";
+  }
+  out << "\n";
+  for (const auto& m : md) out << m << "\n";
+  ctx.Write("report.json", headline.dump(2) + "\n");
+  {
+    const std::string dir = options.out_dir;
+    std::ostringstream sn;
+    sn << "<!-- Generated by `" << command << "` (" << date << ", commit " << commit
+       << "); paste into README.md. -->\n"
+       << "### Benchmark (from [" << dir << "/report.md](" << dir << "/report.md))\n\n"
+       << "Reproduce with `" << command << "` from the repository root"
+       << (options.quick ? " (a quick run: small budgets)" : "") << "; it ran "
+       << (result.wall_time >= 120 ? report::Fixed(result.wall_time / 60.0, 0) + " min"
+                                   : report::Fixed(result.wall_time, 0) + " s")
+       << " on "
+       << (headline.contains("machine") ? headline["machine"].value("cpu", std::string("?")) : std::string("?"))
+       << " (" << std::thread::hardware_concurrency() << " logical CPUs).\n\n"
+       << snippets;
+    ctx.Write("README-snippet.md", sn.str());
+  }
+  ctx.Write("report.md", out.str());
+  result.report_path = (fs::path(options.out_dir) / "report.md").string();
+  return result;
+}
+
+}  // namespace dobtc

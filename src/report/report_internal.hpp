@@ -1,0 +1,129 @@
+#pragma once
+// Shared pieces of the benchmark report (src/report/*.cpp): the run context (output
+// directory, progress, plots), markdown/CSV tables and number formatting.
+
+#include <chrono>
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "dobtc/problem.hpp"
+#include "dobtc/report.hpp"
+
+namespace dobtc::report {
+
+using Json = nlohmann::ordered_json;
+
+/// The run: where files go, progress, gnuplot.
+class Context {
+ public:
+  Context(const BenchOptions& options, int total_sections);
+
+  const BenchOptions& Options() const { return options_; }
+  bool Quick() const { return options_.quick; }
+  const std::string& Dir() const { return options_.out_dir; }
+
+  /// "[bench n/6] what" on the progress sink.
+  void Progress(int section, const std::string& what) const;
+  /// A line on the progress sink as is (warnings).
+  void Message(const std::string& line) const { options_.progress(line); }
+  /// Writes DIR/file atomically.
+  void Write(const std::string& file, const std::string& content) const;
+
+  /// Renders DIR/name.png from a gnuplot script body (everything after terminal/output):
+  /// writes DIR/name.gp, runs `gnuplot name.gp` in DIR with the output going to a temporary
+  /// file that is renamed to name.png on success. Returns the markdown for the image (with a
+  /// note if it could not be rendered; the plot is then listed in MissingPlots()).
+  std::string Plot(const std::string& name, const std::string& title, const std::string& body,
+                   int width = 800, int height = 500);
+
+  bool GnuplotOk() const { return gnuplot_ok_; }
+  const std::string& GnuplotVersion() const { return gnuplot_version_; }
+  const std::string& GnuplotProblem() const { return gnuplot_problem_; }
+  const std::vector<std::string>& MissingPlots() const { return missing_plots_; }
+
+  /// problems/paper/<stem>.toml, problems/robust/<stem>.toml
+  std::string PaperPreset(const std::string& stem) const;
+  std::string RobustProblem(const std::string& stem) const;
+
+ private:
+  BenchOptions options_;
+  int total_sections_;
+  bool gnuplot_ok_ = false;
+  std::string gnuplot_version_, gnuplot_problem_;
+  std::vector<std::string> missing_plots_;
+};
+
+/// A section's output: markdown (starting with its "## N. Title" heading) and headline JSON.
+struct Section {
+  std::string markdown;
+  Json headline = Json::object();
+  std::string snippet;  ///< headline table(s) for README-snippet.md (may be empty)
+};
+
+Section KernelSection(Context& ctx);
+Section QuadratureSection(Context& ctx);
+Section ReproductionSection(Context& ctx);
+Section TuningSection(Context& ctx);
+Section AlgorithmsSection(Context& ctx);
+/// `section_seconds`: the wall time of each section that ran before (title, seconds).
+Section MachineSection(Context& ctx,
+                       const std::vector<std::pair<std::string, double>>& section_seconds);
+
+/// `git rev-parse --short HEAD` in the working directory ("unknown" if it fails), with
+/// " (+ uncommitted changes)" when `git status --porcelain` lists tracked changes.
+std::string GitCommit();
+/// The current UTC time, ISO 8601.
+std::string UtcNow();
+
+/// A simple table: markdown and CSV forms.
+class Table {
+ public:
+  explicit Table(std::vector<std::string> header, std::string align = "");
+  void Add(std::vector<std::string> row) { rows_.push_back(std::move(row)); }
+  std::string Markdown() const;
+  std::string Csv() const;
+  std::size_t Rows() const { return rows_.size(); }
+
+ private:
+  std::vector<std::string> header_;
+  std::string align_;  ///< per column: 'l' or 'r' (default r, first column l)
+  std::vector<std::vector<std::string>> rows_;
+};
+
+/// %.<digits>g, "inf" / "-inf" / "nan" for non-finite values.
+std::string Fmt(double v, int digits = 4);
+/// %.<decimals>f
+std::string Fixed(double v, int decimals = 2);
+/// A number for JSON: null if non-finite.
+Json Num(double v);
+
+/// Wall-clock seconds of one call of fn: the minimum over `reps` repetitions, each running fn
+/// enough times (calibrated) to last at least `min_rep_seconds`.
+double MinSecondsPerCall(const std::function<void()>& fn, int reps, double min_rep_seconds);
+
+/// The same for several functions, measured round-robin (fn[0], fn[1], ..., fn[0], ...), so
+/// that load from other processes hits them alike and their ratios stay meaningful.
+std::vector<double> MinSecondsPerCallInterleaved(const std::vector<std::function<void()>>& fns,
+                                                 int reps, double min_rep_seconds);
+
+/// Seconds since `start`.
+double SecondsSince(std::chrono::steady_clock::time_point start);
+
+/// The four channels and families, in SPEC order, as strings.
+const std::vector<std::string>& ChannelNamesList();
+const std::vector<std::string>& FamilyNamesList();
+/// The paper's figure numbers for a channel: tracking, U sgn, U sat, and the disturbance
+/// estimation figure of `family`.
+struct PaperFigures {
+  int tracking, u_sgn, u_sat, estimate;
+};
+PaperFigures FiguresOf(const std::string& channel, const std::string& family);
+
+/// Quotes a string for a gnuplot script ('...').
+std::string GpQuote(const std::string& s);
+
+}  // namespace dobtc::report

@@ -1,0 +1,399 @@
+// Section 4: tuning results: the 32 paper presets and the robust problems, baseline vs tuned
+// (pipeline, seed 1), with convergence plots (best feasible cost against evaluations).
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <vector>
+
+#include "dobtc/json_io.hpp"
+#include "dobtc/problem.hpp"
+#include "dobtc/stability.hpp"
+#include "dobtc/tuner.hpp"
+#include "report/report_internal.hpp"
+
+namespace dobtc::report {
+namespace {
+
+/// Metrics of one point aggregated over the scenarios (one scenario for the paper presets).
+struct Agg {
+  double ITAE = 0, est_rms = 0, u_max = 0, tv_per_s = 0;
+};
+Agg Aggregate(const Evaluation& e) {
+  Agg a;
+  if (e.metrics.empty()) return a;
+  for (const Metrics& m : e.metrics) {
+    a.ITAE += m.ITAE;
+    a.est_rms += m.est_rms;
+    a.u_max = std::max(a.u_max, m.u_max);
+    a.tv_per_s = std::max(a.tv_per_s, m.tv_per_s);
+  }
+  a.ITAE /= static_cast<double>(e.metrics.size());
+  a.est_rms /= static_cast<double>(e.metrics.size());
+  return a;
+}
+
+struct Margins {
+  std::string failing;  ///< "C3, D1" or "none"
+  double min_margin = 0;
+  std::string min_id;
+};
+Margins MarginsOf(const StabilityReport& r) {
+  Margins m;
+  m.min_margin = std::numeric_limits<double>::infinity();
+  for (const Criterion& c : r.criteria) {
+    if (!c.holds) m.failing += (m.failing.empty() ? "" : ", ") + c.id;
+    // C5 (F+ F = 1) has the constant margin 1e-9 whenever it holds: not informative.
+    if (c.id != "C5" && c.margin < m.min_margin) {
+      m.min_margin = c.margin;
+      m.min_id = c.id;
+    }
+  }
+  if (m.failing.empty()) m.failing = "none";
+  return m;
+}
+
+struct TuneRow {
+  std::string name, kind;
+  int scenarios = 1;
+  TuneSummary summary;
+  Agg base, tuned;
+  Margins base_margins, tuned_margins;
+  double ratio = 0;
+  std::vector<std::pair<long, double>> steps;  ///< (evaluation, best feasible / baseline)
+};
+
+std::string Arrow(double a, double b, int digits = 4) { return Fmt(a, digits) + " → " + Fmt(b, digits); }
+
+std::string GammaText(const Gains& g) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < g.Gamma.size(); ++i) s += (i ? ", " : "") + Fmt(g.Gamma[i], 5);
+  return s + "]";
+}
+
+TuneRow RunOne(const Context& ctx, const std::string& path, const std::string& kind, long budget) {
+  const Problem p = LoadProblem(path);
+  TuneOptions opt;
+  opt.algorithm = Algorithm::kPipeline;
+  opt.budget = budget;
+  opt.seed = 1;
+  opt.threads = 2;
+  TuneRow r;
+  r.name = p.name;
+  r.kind = kind;
+  r.scenarios = static_cast<int>(p.scenarios.size());
+  r.summary = Tune(p, opt);
+  const TuneSummary& s = r.summary;
+  r.base = Aggregate(s.baseline);
+  r.tuned = Aggregate(s.best);
+  r.base_margins = MarginsOf(CheckStability(p, s.baseline.gains, 2));
+  r.tuned_margins = MarginsOf(CheckStability(p, s.best.gains, 2));
+  r.ratio = s.best.cost / s.baseline.cost;
+  double last = std::numeric_limits<double>::infinity();
+  for (const HistoryRow& h : s.history) {
+    if (std::isfinite(h.best_feasible) && h.best_feasible != last) {
+      r.steps.emplace_back(h.evaluation, h.best_feasible / s.baseline.cost);
+      last = h.best_feasible;
+    }
+  }
+  if (!s.history.empty() && std::isfinite(last))
+    r.steps.emplace_back(s.history.back().evaluation, last / s.baseline.cost);
+  (void)ctx;
+  return r;
+}
+
+Json RowJson(const TuneRow& r) {
+  const TuneSummary& s = r.summary;
+  Json j;
+  j["problem"] = r.name;
+  j["kind"] = r.kind;
+  j["scenarios"] = r.scenarios;
+  j["baseline_cost"] = Num(s.baseline.cost);
+  j["baseline_feasible"] = s.baseline.feasible;
+  j["tuned_cost"] = Num(s.best.cost);
+  j["tuned_feasible"] = s.found_feasible;
+  j["objective_ratio"] = Num(r.ratio);
+  j["baseline"] = {{"ITAE", Num(r.base.ITAE)},
+                   {"est_rms", Num(r.base.est_rms)},
+                   {"u_max", Num(r.base.u_max)},
+                   {"tv_per_s", Num(r.base.tv_per_s)},
+                   {"failing_criteria", r.base_margins.failing},
+                   {"min_margin", Num(r.base_margins.min_margin)},
+                   {"min_margin_criterion", r.base_margins.min_id},
+                   {"gains", GainsToOrderedJson(s.baseline.gains)}};
+  j["tuned"] = {{"ITAE", Num(r.tuned.ITAE)},
+                {"est_rms", Num(r.tuned.est_rms)},
+                {"u_max", Num(r.tuned.u_max)},
+                {"tv_per_s", Num(r.tuned.tv_per_s)},
+                {"failing_criteria", r.tuned_margins.failing},
+                {"min_margin", Num(r.tuned_margins.min_margin)},
+                {"min_margin_criterion", r.tuned_margins.min_id},
+                {"gains", GainsToOrderedJson(s.best.gains)}};
+  j["evaluations"] = s.evaluations;
+  j["wall_time_s"] = s.wall_time;
+  j["termination"] = s.termination;
+  j["stages"] = s.stages;
+  return j;
+}
+
+}  // namespace
+
+Section TuningSection(Context& ctx) {
+  const bool quick = ctx.Quick();
+  const long budget = quick ? 60 : 3000;
+  std::vector<std::string> presets;
+  if (quick) {
+    presets = {"roll-parabolic-sat", "pitch-ramp-sgn", "yaw-chirp-sat", "altitude-constant-sgn"};
+  } else {
+    for (const auto& ch : ChannelNamesList())
+      for (const auto& fam : FamilyNamesList())
+        for (const char* sw : {"sgn", "sat"}) presets.push_back(ch + "-" + fam + "-" + sw);
+  }
+  const std::vector<std::string> robust =
+      quick ? std::vector<std::string>{"roll"} : ChannelNamesList();
+
+  std::vector<TuneRow> rows;
+  for (std::size_t i = 0; i < presets.size(); ++i) {
+    ctx.Progress(4, "tuning " + presets[i] + " (" + std::to_string(i + 1) + "/" +
+                        std::to_string(presets.size()) + ", budget " + std::to_string(budget) + ")");
+    rows.push_back(RunOne(ctx, ctx.PaperPreset(presets[i]), "paper", budget));
+  }
+  for (std::size_t i = 0; i < robust.size(); ++i) {
+    ctx.Progress(4, "tuning robust/" + robust[i] + " (" + std::to_string(i + 1) + "/" +
+                        std::to_string(robust.size()) + " robust, budget " +
+                        std::to_string(budget) + ")");
+    rows.push_back(RunOne(ctx, ctx.RobustProblem(robust[i]), "robust", budget));
+  }
+
+  // Raw data.
+  Json all = Json::array();
+  {
+    Table raw({"problem", "kind", "scenarios", "baseline_cost", "baseline_feasible", "tuned_cost",
+               "tuned_feasible", "objective_ratio", "ITAE_baseline", "ITAE_tuned",
+               "est_rms_baseline", "est_rms_tuned", "u_max_baseline", "u_max_tuned",
+               "tv_per_s_baseline", "tv_per_s_tuned", "failing_baseline", "failing_tuned",
+               "min_margin_tuned", "min_margin_criterion", "evaluations", "wall_time_s",
+               "delta1", "delta2", "K", "L", "Gamma"});
+    std::string hist = "problem,evaluation,best_feasible_over_baseline\n";
+    for (const auto& r : rows) {
+      const TuneSummary& s = r.summary;
+      const Gains& g = s.best.gains;
+      std::string gamma;
+      for (std::size_t i = 0; i < g.Gamma.size(); ++i) gamma += (i ? " " : "") + Fmt(g.Gamma[i], 10);
+      raw.Add({r.name, r.kind, std::to_string(r.scenarios), Fmt(s.baseline.cost, 10),
+               s.baseline.feasible ? "1" : "0", Fmt(s.best.cost, 10),
+               s.found_feasible ? "1" : "0", Fmt(r.ratio, 10), Fmt(r.base.ITAE, 10),
+               Fmt(r.tuned.ITAE, 10), Fmt(r.base.est_rms, 10), Fmt(r.tuned.est_rms, 10),
+               Fmt(r.base.u_max, 10), Fmt(r.tuned.u_max, 10), Fmt(r.base.tv_per_s, 10),
+               Fmt(r.tuned.tv_per_s, 10), r.base_margins.failing, r.tuned_margins.failing,
+               Fmt(r.tuned_margins.min_margin, 10), r.tuned_margins.min_id,
+               std::to_string(s.evaluations), Fmt(s.wall_time, 4), Fmt(g.delta1, 10),
+               Fmt(g.delta2, 10), Fmt(g.K, 10), Fmt(g.L, 10), gamma});
+      for (const auto& [e, v] : r.steps) hist += r.name + "," + std::to_string(e) + "," + Fmt(v, 10) + "\n";
+      all.push_back(RowJson(r));
+    }
+    ctx.Write("tuning.csv", raw.Csv());
+    ctx.Write("tuning-convergence.csv", hist);
+    ctx.Write("tuning.json", all.dump(2) + "\n");
+  }
+
+  // Headline counts over the paper presets.
+  int n_paper = 0, n_half = 0, n_feasible = 0;
+  std::vector<std::string> not_half;
+  std::vector<double> ratios;
+  for (const auto& r : rows) {
+    if (r.kind != "paper") continue;
+    ++n_paper;
+    n_feasible += r.summary.found_feasible ? 1 : 0;
+    ratios.push_back(r.ratio);
+    if (r.summary.found_feasible && r.ratio <= 0.5)
+      ++n_half;
+    else
+      not_half.push_back(r.name + " (" + Fixed(r.ratio, 3) + ")");
+  }
+  std::sort(ratios.begin(), ratios.end());
+  const double median_ratio =
+      ratios.empty() ? std::nan("")
+                     : (ratios.size() % 2 ? ratios[ratios.size() / 2]
+                                          : 0.5 * (ratios[ratios.size() / 2 - 1] +
+                                                   ratios[ratios.size() / 2]));
+  int base_failing = 0, base_c3 = 0;
+  for (const auto& r : rows) {
+    base_failing += r.base_margins.failing != "none" ? 1 : 0;
+    base_c3 += r.base_margins.failing.find("C3") != std::string::npos ? 1 : 0;
+  }
+  double total_time = 0;
+  for (const auto& r : rows) total_time += r.summary.wall_time;
+
+  std::ostringstream md;
+  md << "## 4. Tuning results\n\n"
+     << "`dobtc tune` with the default pipeline (isres, then cobyla from the best points, then "
+        "ceres for sat), budget "
+     << budget << " evaluations, seed 1, 2 threads, on "
+     << (quick ? "4 paper presets (one per channel) and 1 robust problem (quick run)"
+               : "all 32 paper presets and the 4 robust problems")
+     << ". The objective (each problem's [objective]) is ITAE + est_rms, each normalised by the "
+        "baseline's value, so the baseline (the paper's gains) costs 2 and the objective ratio "
+        "is tuned cost / baseline cost. Constraints: the paper's criteria C1-C4 and the "
+        "sampled-data D1, D2, plus u_max and tv_per_s no larger than the baseline's in every "
+        "scenario. The paper's own gains fail at least one criterion in "
+     << base_failing << " of " << rows.size() << " problems (C3, K > (L^2 + 1)/2, in "
+     << base_c3 << "), so the baseline is then infeasible and any feasible tuned point is an "
+        "improvement in kind, not only in cost. \"min margin\" is the smallest criterion margin of the tuned gains, C5 left out "
+        "(its margin is the constant 1e-9 tolerance); margins are in each criterion's own units "
+        "(see `dobtc check`). Total tuning time "
+     << Fixed(total_time, 0) << " s.\n\n"
+     << "**" << n_half << " of " << n_paper
+     << " paper presets reach objective ratio <= 0.5** (median ratio " << Fixed(median_ratio, 3)
+     << "; feasible point found for " << n_feasible << " of " << n_paper << ")"
+     << (not_half.empty() ? "." : "; not reached: ");
+  for (std::size_t i = 0; i < not_half.size(); ++i) md << (i ? ", " : "") << not_half[i];
+  md << (not_half.empty() ? "" : ".") << "\n\n";
+
+  auto table = [&](const std::string& kind) {
+    Table t({"problem", "ratio", "cost: baseline → tuned", "ITAE", "est_rms", "u_max", "tv_per_s",
+             "baseline fails", "tuned feasible", "tuned min margin", "evals", "time [s]"},
+            "lrrrrrrlllrr");
+    for (const auto& r : rows) {
+      if (r.kind != kind) continue;
+      const TuneSummary& s = r.summary;
+      t.Add({r.name,
+             (s.found_feasible && r.ratio <= 0.5 ? "**" + Fixed(r.ratio, 3) + "**" : Fixed(r.ratio, 3)),
+             Arrow(s.baseline.cost, s.best.cost), Arrow(r.base.ITAE, r.tuned.ITAE),
+             Arrow(r.base.est_rms, r.tuned.est_rms), Arrow(r.base.u_max, r.tuned.u_max),
+             Arrow(r.base.tv_per_s, r.tuned.tv_per_s),
+             r.base_margins.failing + (s.baseline.feasible ? "" : " (infeasible)"),
+             s.found_feasible ? "yes" : "**no**",
+             Fmt(r.tuned_margins.min_margin, 3) + " (" + r.tuned_margins.min_id + ")",
+             std::to_string(s.evaluations), Fixed(s.wall_time, 1)});
+    }
+    return t.Markdown();
+  };
+  md << "### Paper presets (bold: ratio <= 0.5)\n\n" << table("paper") << "\n"
+     << "### Robust problems (12 scenarios each: ITAE and est_rms are means over the scenarios, "
+        "u_max and tv_per_s maxima)\n\n"
+     << table("robust") << "\n";
+  {
+    Table t({"problem", "delta1", "delta2", "K", "L", "Gamma", "stages"}, "lrrrrll");
+    for (const auto& r : rows) {
+      const Gains& g = r.summary.best.gains;
+      std::string stages;
+      for (const auto& st : r.summary.stages) stages += (stages.empty() ? "" : "; ") + st;
+      t.Add({r.name, Fmt(g.delta1, 5), Fmt(g.delta2, 5), Fmt(g.K, 5), Fmt(g.L, 5), GammaText(g),
+             stages});
+    }
+    md << "### Tuned gains\n\n" << t.Markdown() << "\n";
+  }
+
+  // Convergence plots: one per channel (paper presets), one for the robust problems.
+  md << "### Convergence (best feasible cost / baseline cost against evaluations; raw data "
+        "`tuning-convergence.csv`)\n\n";
+  std::vector<std::pair<std::string, std::vector<const TuneRow*>>> groups;
+  if (quick) {
+    std::vector<const TuneRow*> v;
+    for (const auto& r : rows) v.push_back(&r);
+    groups.emplace_back("all", v);
+  } else {
+    for (const auto& ch : ChannelNamesList()) {
+      std::vector<const TuneRow*> v;
+      for (const auto& r : rows)
+        if (r.kind == "paper" && r.name.rfind(ch + "-", 0) == 0) v.push_back(&r);
+      groups.emplace_back(ch, v);
+    }
+    std::vector<const TuneRow*> v;
+    for (const auto& r : rows)
+      if (r.kind == "robust") v.push_back(&r);
+    groups.emplace_back("robust", v);
+  }
+  for (const auto& [label, members] : groups) {
+    const std::string name = "tuning_convergence_" + label;
+    std::ostringstream dat, plot;
+    int index = 0;
+    plot << "set title " << GpQuote("Tuning convergence: " + label + " (pipeline, seed 1, budget " +
+                                    std::to_string(budget) + ")")
+         << "\nset logscale y\nset grid\nset xlabel 'evaluations'\n"
+            "set ylabel 'best feasible cost / baseline cost'\nset key outside right font ',8'\n"
+            "set xrange [0:"
+         << budget << "]\nplot ";
+    bool first = true;
+    for (const TuneRow* r : members) {
+      if (r->steps.empty()) continue;  // never feasible: nothing to draw
+      dat << "# " << r->name << "\n";
+      for (const auto& [e, v] : r->steps) dat << e << " " << v << "\n";
+      dat << "\n\n";
+      // Per channel: one colour per family, solid sgn, dashed sat.
+      std::string style;
+      const auto& fams = FamilyNamesList();
+      for (std::size_t f = 0; f < fams.size(); ++f)
+        if (r->name.find("-" + fams[f] + "-") != std::string::npos) {
+          static const char* const kFamilyColors[] = {"#4477aa", "#228833", "#ee6677", "#222222"};
+          style = std::string(" lc rgb '") + kFamilyColors[f] + "' dt " +
+                  (r->name.size() > 4 && r->name.compare(r->name.size() - 4, 4, "-sat") == 0
+                       ? "2"
+                       : "1");
+        }
+      plot << (first ? "" : ", ") << GpQuote(name + ".dat") << " index " << index
+           << " using 1:2 with steps lw 1.5" << style << " title " << GpQuote(r->name);
+      first = false;
+      ++index;
+    }
+    if (first) {
+      md << "*No feasible point in group " << label << ": no convergence plot.*\n\n";
+      continue;
+    }
+    plot << "\n";
+    ctx.Write(name + ".dat", dat.str());
+    md << ctx.Plot(name, "Tuning convergence: " + label, plot.str(), 800, 500) << "\n";
+  }
+
+  Section s;
+  s.markdown = md.str();
+  {
+    // Objective ratio (tuned / baseline) per channel x family, sgn and sat columns.
+    auto find = [&](const std::string& name) -> const TuneRow* {
+      for (const auto& r : rows)
+        if (r.name == name) return &r;
+      return nullptr;
+    };
+    auto cell = [](const TuneRow* r) {
+      if (!r) return std::string("-");
+      if (!r->summary.found_feasible) return std::string("no feasible point");
+      const std::string v = Fixed(r->ratio, 3);
+      return r->ratio <= 0.5 ? "**" + v + "**" : v;
+    };
+    Table t({"channel", "family", "sgn", "sat"}, "llrr");
+    for (const auto& ch : ChannelNamesList())
+      for (const auto& fam : FamilyNamesList()) {
+        const TuneRow* a = find(ch + "-" + fam + "-sgn");
+        const TuneRow* b = find(ch + "-" + fam + "-sat");
+        if (a || b) t.Add({ch, fam, cell(a), cell(b)});
+      }
+    std::string robust_line;
+    for (const auto& r : rows)
+      if (r.kind == "robust")
+        robust_line += (robust_line.empty() ? "" : ", ") + r.name + " " + cell(&r);
+    s.snippet = "Tuning (pipeline, budget " + std::to_string(budget) +
+                ", seed 1): objective ratio tuned / paper gains (ITAE + est_rms, each "
+                "normalised by the paper gains' value; bold: <= 0.5), subject to C1-C4, D1, D2 "
+                "and u_max, tv_per_s no larger than the paper gains'. **" +
+                std::to_string(n_half) + " of " + std::to_string(n_paper) +
+                " paper presets reach <= 0.5.**\n\n" + t.Markdown() +
+                (robust_line.empty() ? "" : "\nRobust problems (12 scenarios each): " + robust_line + ".\n");
+  }
+  Json& h = s.headline;
+  h["budget"] = budget;
+  h["paper_presets"] = n_paper;
+  h["ratio_le_0_5"] = n_half;
+  h["feasible_found"] = n_feasible;
+  h["median_ratio"] = Num(median_ratio);
+  h["not_reaching_0_5"] = not_half;
+  Json per = Json::object();
+  for (const auto& r : rows)
+    per[r.name] = {{"objective_ratio", Num(r.ratio)}, {"feasible", r.summary.found_feasible}};
+  h["objective_ratio"] = per;
+  h["tuning_seconds"] = total_time;
+  return s;
+}
+
+}  // namespace dobtc::report
