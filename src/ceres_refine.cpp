@@ -104,17 +104,19 @@ struct RolloutResiduals {
 
 class StopCallback : public ceres::IterationCallback {
  public:
-  StopCallback(const TuneContext& ctx, const std::atomic<long>& evals, long max_evals)
-      : ctx_(ctx), evals_(evals), max_(max_evals) {}
+  /// `reserve`: rollouts one more iteration may take (Jacobian plus a trial point, per scenario).
+  StopCallback(const TuneContext& ctx, const std::atomic<long>& evals, long max_evals, long reserve)
+      : ctx_(ctx), evals_(evals), max_(max_evals), reserve_(reserve) {}
   ceres::CallbackReturnType operator()(const ceres::IterationSummary&) override {
-    if (ctx_.Interrupted() || evals_.load() >= max_) return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+    if (ctx_.Interrupted() || evals_.load() + reserve_ >= max_)
+      return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
     return ceres::SOLVER_CONTINUE;
   }
 
  private:
   const TuneContext& ctx_;
   const std::atomic<long>& evals_;
-  long max_;
+  long max_, reserve_;
 };
 
 // An autodiff rollout (Jet with kRefineParameters derivatives) costs about this many scalar
@@ -221,7 +223,8 @@ bool RunCeresStage(TuneContext& ctx, const Gains& start, long max_evals, Trace& 
   opt.minimizer_progress_to_stdout = false;
   opt.function_tolerance = 1e-8;
   StopCallback stop(ctx, evaluations,
-                    (max_evals - 1) * static_cast<long>(p.scenarios.size()) / kJetRolloutCost);
+                    (max_evals - 1) * static_cast<long>(p.scenarios.size()) / kJetRolloutCost,
+                    2 * static_cast<long>(p.scenarios.size()));
   opt.callbacks.push_back(&stop);
   ceres::Solver::Summary summary;
   ceres::Solve(opt, &problem, &summary);

@@ -238,7 +238,7 @@ TuneSummary Tune(const Problem& problem, const TuneOptions& options) {
   out.best = ctx.Incumbent();
   out.found_feasible = out.best.feasible;
   out.history = std::move(ctx.History());
-  out.evaluations = static_cast<long>(out.history.size());
+  out.evaluations = ctx.Used();  // budget units: autodiff rollouts are charged too
   out.wall_time = ctx.Elapsed();
   out.interrupted = ctx.Interrupted();
   if (options.stop && options.stop->load())

@@ -70,7 +70,7 @@ struct TuneSummary {
   Evaluation baseline;
   Evaluation best;            ///< best feasible point, else the least infeasible one
   bool found_feasible = false;
-  long evaluations = 0;
+  long evaluations = 0;        ///< budget used (a Ceres autodiff rollout is charged as several)
   double wall_time = 0;        ///< [s]
   bool interrupted = false;    ///< stopped by Ctrl-C or the time limit
   std::string termination;     ///< why it stopped, in words

@@ -95,7 +95,10 @@ int RunTune(const TuneArgs& a) {
   double last_line = -10.0;
   if (!a.quiet)
     opt.progress = [&](const TuneProgress& p) {
-      const double eta = p.evaluations > 0 ? p.elapsed * (p.budget - p.evaluations) / p.evaluations : 0;
+      const double eta =
+          p.evaluations > 0 && p.budget > p.evaluations
+              ? p.elapsed * static_cast<double>(p.budget - p.evaluations) / static_cast<double>(p.evaluations)
+              : 0.0;
       char buf[256];
       std::snprintf(buf, sizeof buf,
                     "tune %-10s %6ld/%ld evals  best feasible %-12.6g  %6.1f s  ETA %5.0f s",
@@ -119,7 +122,8 @@ int RunTune(const TuneArgs& a) {
   j["seed"] = s.seed;
   j["threads"] = a.threads;
   j["budget"] = a.budget;
-  j["evaluations"] = s.evaluations;
+  j["evaluations"] = s.evaluations;          // budget units (an autodiff rollout counts 15/S)
+  j["evaluated_points"] = s.history.size();  // rows of history.csv
   j["wall_time_s"] = s.wall_time;
   j["interrupted"] = s.interrupted;
   j["termination"] = s.termination;
