@@ -28,8 +28,9 @@ struct StepSample {
 
 /// Runs N = sim.Steps() steps from x(0) = 0. `q` is the observer order (Gamma_0..Gamma_q);
 /// `ring` holds q * sim.Rule().RingSize() entries of T (simpson-window only, else may be null).
-/// Returns the number of steps run.
-template <typename T, typename D, typename Sink>
+/// Returns the number of steps run. `Observer` is the paper's observer; benchmarks swap in one
+/// with another integral (e.g. a naive re-summing Simpson) to run through this same loop.
+template <typename T, typename D, typename Sink, typename Observer = DisturbanceObserver<T>>
 DOBTC_INLINE long RunClosedLoop(const LoopSetup& setup, const GainsT<T>& gains, int q,
                                 const DisturbanceCoefficients<D>& dist, T* ring, Sink& sink) {
   // Copies, not references: the sink's stores (doubles) could otherwise alias them, and the
@@ -43,7 +44,7 @@ DOBTC_INLINE long RunClosedLoop(const LoopSetup& setup, const GainsT<T>& gains, 
   const T eta = gains.delta1 * m.F11 + gains.delta2 * m.F21;  // eq. (14)
 
   T xa(0.0), xb(0.0);
-  DisturbanceObserver<T> observer;
+  Observer observer;
   observer.Reset(m, xa, xb, q, rule, ring);
   D d_now = dist(0.0);
   long k = 0;

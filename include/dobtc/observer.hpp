@@ -13,10 +13,12 @@
 
 namespace dobtc {
 
-template <typename T>
+/// `Accumulator` takes the integrals: the O(1) QuadratureAccumulator, or (benchmarks only) any
+/// type with Reset(T* ring) and Push(y, k, rule).
+template <typename T, typename Accumulator = QuadratureAccumulator<T>>
 struct DisturbanceObserver {
   T z;
-  QuadratureAccumulator<T> integral[kMaxObserverOrder];  ///< g_1..g_q
+  Accumulator integral[kMaxObserverOrder];  ///< g_1..g_q
 
   /// z(0) = F+ x(0); `ring` holds q * rule.RingSize() entries (may be null if that is 0).
   DOBTC_INLINE void Reset(const ChannelModel& m, const T& xa, const T& xb, int q,

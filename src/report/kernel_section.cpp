@@ -25,16 +25,13 @@ namespace {
 
 /// Stores every sample and recomputes the composite Simpson rule of SPEC 3 over y_0..y_k from
 /// scratch at each step: O(k) per step, O(N^2) per rollout. The same numbers as the O(1)
-/// accumulator up to rounding (the sums are associated differently).
+/// accumulator up to rounding (the sums are associated differently). It allocates as the
+/// history grows: it exists only to be measured.
 struct NaiveSimpson {
-  double h = 1e-4;
   std::vector<double> y;
-  void Reset(double step, long n) {
-    h = step;
-    y.clear();
-    y.reserve(static_cast<std::size_t>(n));
-  }
-  double Push(double v, long k) {
+  void Reset(double*) { y.clear(); }
+  double Push(double v, long k, const QuadratureRule& rule) {
+    const double h = rule.h;
     y.push_back(v);
     if (k == 0) return 0.0;
     if (k == 1) return (h / 2.0) * (y[0] + y[1]);
@@ -51,55 +48,20 @@ struct NaiveSimpson {
   }
 };
 
-/// The library's O(1) running accumulator behind the same interface.
-struct RunningSimpson {
-  QuadratureRule rule;
-  QuadratureAccumulator<double> acc;
-  void Reset(double step, long) {
-    rule = QuadratureRule{Quadrature::kSimpson, 1000, step};
-    acc.Reset(nullptr);
-  }
-  double Push(double v, long k) { return acc.Push(v, k, rule); }
-};
-
-/// The closed loop of SPEC 5 written out by hand (the same operations, in the same order, as
-/// RunClosedLoop for T = double), with the observer integrals taken by Q.
-template <typename Q>
+/// The library's closed loop (RunClosedLoop, T = double) with the observer integrals taken by
+/// Accumulator: the O(1) QuadratureAccumulator or the naive re-summing one.
+template <typename Accumulator>
 Metrics HandLoop(const LoopSetup& setup, const Gains& gains, const Disturbance& disturbance) {
-  const ChannelModel& m = setup.model;
-  const double h = setup.sim.h;
-  const long N = setup.sim.Steps();
-  const SwitchRule sw = setup.sim.Switch();
-  const GainsT<double> g = ToKernelGains(gains);
-  const int q = gains.Order();
-  const DisturbanceCoefficients<double> dist = CoefficientsOf(disturbance);
-  MetricsAccumulator<double> sink(setup.sim);
-  std::array<Q, kMaxObserverOrder> integral;
-  for (auto& i : integral) i.Reset(h, N);
-  const double eta = g.delta1 * m.F11 + g.delta2 * m.F21;
-  double xa = 0.0, xb = 0.0;
-  double z = m.Fp1 * xa + m.Fp2 * xb;
-  double d_now = dist(0.0);
-  for (long k = 0; k < N; ++k) {
-    const double t = static_cast<double>(k) * h;
-    const double t_next = static_cast<double>(k + 1) * h;
-    const ReferenceSample r = setup.reference(t);
-    double gj = m.Fp1 * xa + m.Fp2 * xb - z;
-    double dhat = g.Gamma[0] * gj;
-    for (int j = 1; j <= q; ++j) {
-      gj = integral[static_cast<std::size_t>(j - 1)].Push(gj, k);
-      dhat = dhat + g.Gamma[static_cast<std::size_t>(j)] * gj;
-    }
-    const ControlOutput<double> u = SlidingModeControl(m, xa, xb, r, dhat, g, eta, sw);
-    const double d_mid = dist(t + h / 2.0);
-    const double d_next = dist(t_next);
-    if (!sink(StepSample<double, double>{k, t, r, xa, xb, u.U, dhat, u.zeta, d_now})) break;
-    z = z + h * (m.Fp1 * xb + m.Fp2 * (m.a + m.b * u.U) + dhat);
-    PlantStepRK4(m, xa, xb, u.U, d_now, d_mid, d_next, h);
-    d_now = d_next;
-  }
+  LoopSetup s = setup;
+  s.sim.quadrature = Quadrature::kSimpson;
+  MetricsAccumulator<double> sink(s.sim);
+  RunClosedLoop<double, double, MetricsAccumulator<double>,
+                DisturbanceObserver<double, Accumulator>>(
+      s, ToKernelGains(gains), gains.Order(), CoefficientsOf(disturbance),
+      static_cast<double*>(nullptr), sink);
   return sink.Result(0);
 }
+using RunningSimpson = QuadratureAccumulator<double>;
 
 // ---- measurements ----------------------------------------------------------------------------
 
@@ -267,7 +229,7 @@ Section KernelSection(Context& ctx) {
     row.rollout = MeasureOne("horizon", "SimulateRollout", s, gains,
                              [&] { return SimulateRollout(s, gains, dist); }, bench);
     row.batch = MeasureBatch("horizon", s, gains, dist, lanes, 1, false, bench);
-    row.hand = MeasureOne("horizon", "hand loop, O(1) accumulator", s, gains,
+    row.hand = MeasureOne("horizon", "loop, O(1) accumulator", s, gains,
                           [&] { return HandLoop<RunningSimpson>(s, gains, dist); }, bench);
     const Metrics ref = SimulateRollout(s, gains, dist);
     const Metrics hand = HandLoop<RunningSimpson>(s, gains, dist);
@@ -278,7 +240,7 @@ Section KernelSection(Context& ctx) {
     all.push_back(row.hand);
     if (T <= naive_max_T + 1e-12) {
       row.has_naive = true;
-      row.naive = MeasureOne("horizon", "hand loop, naive Simpson", s, gains,
+      row.naive = MeasureOne("horizon", "loop, naive Simpson", s, gains,
                              [&] { return HandLoop<NaiveSimpson>(s, gains, dist); }, bench);
       const Metrics naive = HandLoop<NaiveSimpson>(s, gains, dist);
       row.naive_rel_est = RelDiff(naive.est_rms, ref.est_rms);
@@ -382,10 +344,10 @@ Section KernelSection(Context& ctx) {
 
   md << "### Cost against the horizon N, and a naive Simpson\n\n"
      << "The observer's integrals use the O(1) running composite Simpson of SPEC 3. The naive "
-        "column is the same closed loop (a hand-written copy of the kernel loop) whose integrals "
+        "column is the same closed loop (RunClosedLoop with another accumulator type) whose integrals "
         "re-sum the whole stored history y_0..y_k with the composite rule at every step: O(k) "
         "per step, O(N^2) per rollout, run only up to T = "
-     << Fmt(naive_max_T) << " s. The hand loop with the library accumulator is the control: it "
+     << Fmt(naive_max_T) << " s. The loop with the library accumulator is the control: it "
         "matches SimulateRollout bit for bit ("
      << (std::all_of(hrows.begin(), hrows.end(), [](const HorizonRow& r) { return r.hand_identical; })
              ? "checked at every N: identical"
@@ -393,7 +355,7 @@ Section KernelSection(Context& ctx) {
      << "). Times are ns per channel-step.\n\n";
   {
     Table t({"T [s]", "N", "SimulateRollout", "batch (1 thread, per rollout-step)",
-             "hand loop, O(1) Simpson", "hand loop, naive Simpson", "naive / O(1)",
+             "loop, O(1) Simpson", "loop, naive Simpson", "naive / O(1)",
              "naive vs O(1): rel. diff est_rms"});
     for (const auto& r : hrows)
       t.Add({Fmt(r.T), std::to_string(r.N), Fmt(r.rollout.NsPerStep(), 3),
@@ -453,7 +415,7 @@ Section KernelSection(Context& ctx) {
     };
     block("SimulateRollout", [](const HorizonRow& r) { return r.rollout.NsPerStep(); }, false);
     block("batch 1 thread", [](const HorizonRow& r) { return r.batch.NsPerStep(); }, false);
-    block("hand loop O(1)", [](const HorizonRow& r) { return r.hand.NsPerStep(); }, false);
+    block("loop O(1)", [](const HorizonRow& r) { return r.hand.NsPerStep(); }, false);
     block("naive", [](const HorizonRow& r) { return r.naive.NsPerStep(); }, true);
     ctx.Write("kernel_horizon.dat", dat.str());
     md << ctx.Plot("kernel_horizon", "Time per step against the horizon N: O(1) vs naive Simpson",
