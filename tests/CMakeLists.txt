@@ -9,19 +9,16 @@ set(DOBTC_TEST_SOURCES
   metrics_test.cpp
   batch_test.cpp
   paper_presets_test.cpp
+  problem_test.cpp
   stability_test.cpp
   tuner_test.cpp
 )
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/problem_test.cpp)
-  list(APPEND DOBTC_TEST_SOURCES problem_test.cpp)
-endif()
 add_executable(dobtc_tests ${DOBTC_TEST_SOURCES})
 target_link_libraries(dobtc_tests PRIVATE dobtc Ceres::ceres GTest::gtest_main dobtc_warnings)
 # Tests reach the tuner's internal stages (src/internal) to run them on analytic problems.
 target_include_directories(dobtc_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(dobtc_tests PRIVATE
-  DOBTC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  DOBTC_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+  DOBTC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(dobtc_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
 
 # dobtc check (tests/stability_test.cpp runs the executable too, for exact exit codes and JSON).
