@@ -104,7 +104,8 @@ struct RolloutResiduals {
 
 class StopCallback : public ceres::IterationCallback {
  public:
-  /// `reserve`: rollouts one more iteration may take (Jacobian plus a trial point, per scenario).
+  /// `reserve`: rollouts one more iteration may take (a Jacobian and trial points per scenario;
+  /// up to 5 per scenario were seen in one LM iteration).
   StopCallback(const TuneContext& ctx, const std::atomic<long>& evals, long max_evals, long reserve)
       : ctx_(ctx), evals_(evals), max_(max_evals), reserve_(reserve) {}
   ceres::CallbackReturnType operator()(const ceres::IterationSummary&) override {
@@ -217,14 +218,19 @@ bool RunCeresStage(TuneContext& ctx, const Gains& start, long max_evals, Trace& 
 
   ceres::Solver::Options opt;
   opt.linear_solver_type = ceres::DENSE_QR;
-  opt.max_num_iterations = 10;  // each iteration is an autodiff rollout of every scenario
+  // Each LM iteration takes a Jacobian and trial points: up to ~8 autodiff rollouts per scenario
+  // were seen. Cap the iterations so the stage stays (about) within its share of the budget.
+  const long rollout_budget =
+      (max_evals - 1) * static_cast<long>(p.scenarios.size()) / kJetRolloutCost;
+  opt.max_num_iterations = static_cast<int>(std::clamp<long>(
+      rollout_budget / (8 * static_cast<long>(p.scenarios.size())), 1, 10));
   opt.num_threads = 1;  // Ceres sums per-thread partial costs: one thread keeps runs identical
   opt.logging_type = ceres::SILENT;
   opt.minimizer_progress_to_stdout = false;
   opt.function_tolerance = 1e-8;
   StopCallback stop(ctx, evaluations,
                     (max_evals - 1) * static_cast<long>(p.scenarios.size()) / kJetRolloutCost,
-                    2 * static_cast<long>(p.scenarios.size()));
+                    6 * static_cast<long>(p.scenarios.size()));
   opt.callbacks.push_back(&stop);
   ceres::Solver::Summary summary;
   ceres::Solve(opt, &problem, &summary);
