@@ -40,8 +40,8 @@ std::vector<double> LimitValues(const Limit& limit, const std::vector<Metrics>& 
 }  // namespace
 
 ObjectiveEvaluator::ObjectiveEvaluator(const Problem& problem, int threads)
-    : problem_(problem), threads_(std::max(1, threads)) {
-  baseline_metrics_ = SimulateBatch(problem.Setup(), {problem.baseline}, problem.scenarios,
+    : problem_(problem), setup_(problem.Setup()), threads_(std::max(1, threads)) {
+  baseline_metrics_ = SimulateBatch(setup_, {problem.baseline}, problem.scenarios,
                                     BatchOptions{threads_, false});
   u_max_limit_ = LimitValues(problem.objective.u_max_limit, baseline_metrics_, "u_max");
   tv_limit_ = LimitValues(problem.objective.tv_limit, baseline_metrics_, "tv_per_s");
@@ -68,7 +68,7 @@ double ObjectiveEvaluator::ScenarioCost(const Metrics& m, std::size_t s) const {
 }
 
 Evaluation ObjectiveEvaluator::Evaluate(const Gains& gains) const {
-  std::vector<Metrics> m = SimulateBatch(problem_.Setup(), {gains}, problem_.scenarios,
+  std::vector<Metrics> m = SimulateBatch(setup_, {gains}, problem_.scenarios,
                                          BatchOptions{threads_, false});
   return Score(gains, std::move(m));
 }
@@ -81,7 +81,7 @@ std::vector<Evaluation> PointEvaluator::EvaluateMany(const std::vector<Gains>& g
 }
 
 std::vector<Evaluation> ObjectiveEvaluator::EvaluateMany(const std::vector<Gains>& gains) const {
-  const std::vector<Metrics> m = SimulateBatch(problem_.Setup(), gains, problem_.scenarios,
+  const std::vector<Metrics> m = SimulateBatch(setup_, gains, problem_.scenarios,
                                                BatchOptions{threads_, false});
   const std::size_t S = problem_.scenarios.size();
   std::vector<Evaluation> out;

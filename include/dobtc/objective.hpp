@@ -67,6 +67,7 @@ class ObjectiveEvaluator : public PointEvaluator {
 
  private:
   const Problem& problem_;
+  LoopSetup setup_;  ///< problem_.Setup(), built once
   int threads_;
   std::vector<Metrics> baseline_metrics_;
   std::vector<std::string> names_;
