@@ -40,24 +40,55 @@ add_library(dobtc_numerics INTERFACE)
 target_compile_options(dobtc_numerics INTERFACE -ffp-contract=off
   $<$<BOOL:${DOBTC_NATIVE}>:-march=native>)
 
-add_library(dobtc
-  src/atomic_file.cpp
-  src/enums.cpp
-  src/json_io.cpp
-  src/metrics.cpp
-  src/model.cpp
-  src/disturbance.cpp
-  src/gains.cpp
-  src/problem.cpp
-  src/rollout.cpp
-  src/batch.cpp
-  src/stability.cpp
-  src/search_space.cpp
-  src/objective.cpp
-  src/tuner.cpp
-  src/nlopt_driver.cpp
-  src/ceres_refine.cpp
+# ---- The layers: each library depends only on the ones below it, and sees only their headers
+# (one include root per layer, include/<layer>/dobtc/), so a file that includes a higher layer's
+# header does not compile (tests/layering checks it).
+#   core    model, disturbances, quadratures, observer, controller, loop, batch, metrics, criteria
+#   io      problem files, JSON forms, atomic files                             (uses core)
+#   tune    objective, search space, NLopt/Ceres stages                         (uses io, core)
+#   report  bench sections, gnuplot, machine facts, the check report            (uses tune, io, core)
+#   cli     the dobtc executable: flags, help texts, exit statuses              (uses all)
+add_library(dobtc_core
+  src/core/enums.cpp
+  src/core/format.cpp
+  src/core/metrics.cpp
+  src/core/model.cpp
+  src/core/disturbance.cpp
+  src/core/gains.cpp
+  src/core/rollout.cpp
+  src/core/batch.cpp
+  src/core/stability.cpp
+)
+target_include_directories(dobtc_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include/core)
+target_link_libraries(dobtc_core
+  PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX dobtc_numerics
+  PRIVATE dobtc_warnings)
+
+add_library(dobtc_io
+  src/io/atomic_file.cpp
+  src/io/json_io.cpp
+  src/io/problem.cpp
+)
+target_include_directories(dobtc_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include/io)
+target_link_libraries(dobtc_io
+  PUBLIC dobtc_core nlohmann_json::nlohmann_json
+  PRIVATE tomlplusplus::tomlplusplus dobtc_warnings)
+
+add_library(dobtc_tune
+  src/tune/search_space.cpp
+  src/tune/objective.cpp
+  src/tune/tuner.cpp
+  src/tune/nlopt_driver.cpp
+  src/tune/ceres_refine.cpp
+)
+target_include_directories(dobtc_tune PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include/tune)
+target_link_libraries(dobtc_tune
+  PUBLIC dobtc_io
+  PRIVATE NLopt::nlopt_cxx Ceres::ceres dobtc_warnings)
+
+add_library(dobtc_report
   src/report/report.cpp
+  src/report/check_report.cpp
   src/report/gnuplot.cpp
   src/report/kernel_section.cpp
   src/report/quadrature_section.cpp
@@ -70,11 +101,14 @@ add_library(dobtc
 string(TOUPPER "${CMAKE_BUILD_TYPE}" DOBTC_BUILD_TYPE_UPPER)
 set_source_files_properties(src/report/machine_section.cpp PROPERTIES COMPILE_DEFINITIONS
   "DOBTC_CXX_COMPILER=\"${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}\";DOBTC_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\";DOBTC_CXX_FLAGS=\"${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${DOBTC_BUILD_TYPE_UPPER}} -ffp-contract=off $<$<BOOL:${DOBTC_NATIVE}>:-march=native> ${OpenMP_CXX_FLAGS}\"")
-target_include_directories(dobtc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-                                 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(dobtc
-  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX dobtc_numerics
-  PRIVATE tomlplusplus::tomlplusplus NLopt::nlopt_cxx Ceres::ceres dobtc_warnings)
+target_include_directories(dobtc_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include/report)
+target_link_libraries(dobtc_report
+  PUBLIC dobtc_tune
+  PRIVATE dobtc_warnings)
+
+# Everything below the CLI, for the tests and benchmarks.
+add_library(dobtc INTERFACE)
+target_link_libraries(dobtc INTERFACE dobtc_report dobtc_tune dobtc_io dobtc_core)
 
 add_executable(dobtc_cli
   src/cli/main.cpp
@@ -84,9 +118,8 @@ add_executable(dobtc_cli
   src/cli/tune_command.cpp
   src/cli/bench_command.cpp
 )
-target_include_directories(dobtc_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 set_target_properties(dobtc_cli PROPERTIES OUTPUT_NAME dobtc)
-target_link_libraries(dobtc_cli PRIVATE dobtc CLI11::CLI11 dobtc_warnings)
+target_link_libraries(dobtc_cli PRIVATE dobtc_report CLI11::CLI11 dobtc_warnings)
 
 if(DOBTC_BUILD_TESTS)
   enable_testing()

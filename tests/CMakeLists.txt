@@ -15,8 +15,8 @@ set(DOBTC_TEST_SOURCES
 )
 add_executable(dobtc_tests ${DOBTC_TEST_SOURCES})
 target_link_libraries(dobtc_tests PRIVATE dobtc Ceres::ceres GTest::gtest_main dobtc_warnings)
-# Tests reach the tuner's internal stages (src/internal) to run them on analytic problems.
-target_include_directories(dobtc_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
+# Tests reach the tuner's internal stages (src/tune/tune_context.hpp) to run them on analytic problems.
+target_include_directories(dobtc_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/tune ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(dobtc_tests PRIVATE
   DOBTC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(dobtc_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
@@ -47,3 +47,17 @@ add_test(NAME cli.bench.quick
           -P ${CMAKE_CURRENT_SOURCE_DIR}/check_bench_report.cmake
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.bench.quick PROPERTIES TIMEOUT 300 LABELS "slow")
+
+# The layers (CMakeLists.txt): a file that includes a higher layer's header does not compile.
+foreach(case "core_sees_core;dobtc_core;ok" "core_includes_io;dobtc_core;problem.hpp"
+             "io_includes_tune;dobtc_io;objective.hpp"
+             "tune_includes_report;dobtc_tune;report.hpp")
+  list(GET case 0 name)
+  list(GET case 1 target)
+  list(GET case 2 expect)
+  add_test(NAME layering.${name}
+    COMMAND ${CMAKE_COMMAND} -DCXX=${CMAKE_CXX_COMPILER}
+            "-DINCLUDES=$<JOIN:$<TARGET_PROPERTY:${target},INTERFACE_INCLUDE_DIRECTORIES>,|>"
+            -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/layering/${name}.cpp -DEXPECT=${expect}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_layer.cmake)
+endforeach()

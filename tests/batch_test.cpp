@@ -12,7 +12,7 @@ using testing::MakeGains;
 
 void ExpectIdentical(const Metrics& a, const Metrics& b, const std::string& what) {
   EXPECT_EQ(a.diverged, b.diverged) << what;
-  for (const std::string& n : Metrics::Names()) EXPECT_EQ(a.Get(n), b.Get(n)) << what << " " << n;
+  for (const MetricInfo& i : kMetrics) EXPECT_EQ(a.Get(i.id), b.Get(i.id)) << what << " " << i.name;
 }
 
 struct Case {

@@ -1,4 +1,4 @@
-#include "dobtc/metrics.hpp"
+#include "dobtc/metrics_accumulator.hpp"
 
 #include <cmath>
 
@@ -77,8 +77,10 @@ TEST(Metrics, GetByNameCoversEveryName) {
   m.ISE = 1; m.IAE = 2; m.ITAE = 3; m.est_rms = 4; m.effort = 5; m.u_max = 6; m.tv_per_s = 7;
   m.ss_err = 8;
   double expect = 1;
-  for (const std::string& n : Metrics::Names()) EXPECT_EQ(m.Get(n), expect++) << n;
-  EXPECT_THROW(m.Get("nope"), std::invalid_argument);
+  for (const MetricInfo& i : kMetrics)
+    if (i.spec6) EXPECT_EQ(m.Get(i.id), expect++) << i.name;
+  EXPECT_FALSE(MetricFromString("nope").has_value());
+  EXPECT_EQ(MetricFromString("tv_per_s"), MetricId::kTvPerS);
 }
 
 }  // namespace

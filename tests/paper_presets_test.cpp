@@ -33,7 +33,8 @@ TEST(PaperPresets, ReproduceTheIndependentImplementation) {
     for (const auto& [name, value] : c["metrics"].items()) {
       const double expected = value.get<double>();
       const double rel = sw == "sat" ? 1e-9 : 1e-8;
-      EXPECT_NEAR(m.Get(name), expected, rel * std::fabs(expected)) << what << " " << name;
+      ASSERT_TRUE(MetricFromString(name).has_value()) << name;
+      EXPECT_NEAR(m.Get(*MetricFromString(name)), expected, rel * std::fabs(expected)) << what << " " << name;
       ++checked;
     }
   }

@@ -191,8 +191,8 @@ TEST(ProblemParse, FullExampleGivesEveryField) {
   EXPECT_EQ(p.search.constraints, ConstraintSet::kHurwitz);
 
   // Weights in SPEC 6 order; the zero weight is dropped (0 * inf would be NaN).
-  using W = std::vector<std::pair<std::string, double>>;
-  EXPECT_EQ(p.objective.weights, (W{{"ITAE", 1.0}, {"est_rms", 2.0}}));
+  using W = std::vector<std::pair<MetricId, double>>;
+  EXPECT_EQ(p.objective.weights, (W{{MetricId::kITAE, 1.0}, {MetricId::kEstRms, 2.0}}));
   EXPECT_EQ(p.objective.aggregate, Aggregate::kMax);
   EXPECT_EQ(p.objective.normalize, Normalize::kBaseline);
   EXPECT_EQ(p.objective.u_max_limit.kind, Limit::Kind::kValue);

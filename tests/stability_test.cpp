@@ -21,6 +21,7 @@
 #include <nlohmann/json.hpp>
 
 #include "dobtc/observer.hpp"
+#include "dobtc/problem.hpp"
 #include "support/closed_loop_fixtures.hpp"
 
 namespace dobtc {
@@ -200,23 +201,23 @@ TEST(ObserverPolynomial, IsMonicWithTheGammasBelow) {
 
 TEST(CheckGains, ReportsTheCriteriaInSpecOrderWithoutC6) {
   const Problem p = MakeProblem();
-  const StabilityReport r = CheckGains(p, p.baseline);
+  const StabilityReport r = CheckGains(p.Setup(), p.baseline);
   std::vector<std::string> ids;
-  for (const Criterion& c : r.criteria) ids.push_back(c.id);
+  for (const Criterion& c : r.criteria) ids.emplace_back(c.Name());
   EXPECT_EQ(ids, (std::vector<std::string>{"C1", "C2", "C3", "C4", "C5", "D1", "D2"}));
-  EXPECT_EQ(r.Find("C6"), nullptr);
+  EXPECT_EQ(r.Find(CriterionId::kC6), nullptr);
   EXPECT_TRUE(r.AllHold());
-  for (const Criterion& c : r.criteria) EXPECT_EQ(c.holds, c.margin > 0) << c.id;
-  const StabilityReport s = CheckStability(p, p.baseline, 1);
+  for (const Criterion& c : r.criteria) EXPECT_EQ(c.holds, c.margin > 0) << c.Name();
+  const StabilityReport s = CheckStability(p.Setup(), p.scenarios, p.baseline, 1);
   ids.clear();
-  for (const Criterion& c : s.criteria) ids.push_back(c.id);
+  for (const Criterion& c : s.criteria) ids.emplace_back(c.Name());
   EXPECT_EQ(ids, (std::vector<std::string>{"C1", "C2", "C3", "C4", "C5", "C6", "D1", "D2"}));
 }
 
 TEST(CheckGains, C1ReportsRootsSlowestTimeConstantAndTheMisprint) {
   const Problem p = MakeProblem();
-  const StabilityReport r = CheckGains(p, MakeGains(5, 0.1, 200, 10, {6, 11, 6}));
-  const Criterion* c1 = r.Find("C1");
+  const StabilityReport r = CheckGains(p.Setup(), MakeGains(5, 0.1, 200, 10, {6, 11, 6}));
+  const Criterion* c1 = r.Find(CriterionId::kC1);
   ASSERT_NE(c1, nullptr);
   EXPECT_TRUE(c1->holds);
   EXPECT_NEAR(c1->value, -1, kExact * 10);
@@ -231,83 +232,83 @@ TEST(CheckGains, C1FailsOnTheMarginalCaseWithZeroMargin) {
   const Problem p = MakeProblem();
   for (const std::vector<double>& G :
        std::vector<std::vector<double>>{{2, 3, 6}, {0.1, 0.3, 0.03}, {1, 0}}) {
-    const StabilityReport r = CheckGains(p, MakeGains(5, 0.1, 200, 10, G));
-    const Criterion* c1 = r.Find("C1");
+    const StabilityReport r = CheckGains(p.Setup(), MakeGains(5, 0.1, 200, 10, G));
+    const Criterion* c1 = r.Find(CriterionId::kC1);
     EXPECT_FALSE(c1->holds) << G[0];
     EXPECT_EQ(c1->margin, 0.0) << G[0];
     EXPECT_TRUE(std::isinf(r.slowest_time_constant));
   }
-  const Criterion* unstable = CheckGains(p, MakeGains(5, 0.1, 200, 10, {2, 3, 7})).Find("C1");
-  EXPECT_FALSE(unstable->holds);
-  EXPECT_LT(unstable->margin, 0.0);
-  EXPECT_GT(unstable->value, 0.0);
+  const Criterion unstable = *CheckGains(p.Setup(), MakeGains(5, 0.1, 200, 10, {2, 3, 7})).Find(CriterionId::kC1);  // a copy: the report is a temporary
+  EXPECT_FALSE(unstable.holds);
+  EXPECT_LT(unstable.margin, 0.0);
+  EXPECT_GT(unstable.value, 0.0);
 }
 
 TEST(CheckGains, C2AndC3MarginsMatchHandComputedValues) {
   const Problem p = MakeProblem();
   // Gamma_bar = 600 - (20^2 + 15^2) - 1/2 = -25.5;  K - (L^2 + 1)/2 = 25 - 145/2 = -47.5.
-  StabilityReport r = CheckGains(p, MakeGains(5, 0.1, 25, 12, {600, 20, 15}));
-  EXPECT_DOUBLE_EQ(r.Find("C2")->value, -25.5);
-  EXPECT_DOUBLE_EQ(r.Find("C2")->margin, -25.5);
-  EXPECT_FALSE(r.Find("C2")->holds);
-  EXPECT_DOUBLE_EQ(r.Find("C3")->value, 25);
-  EXPECT_DOUBLE_EQ(r.Find("C3")->margin, -47.5);
-  EXPECT_FALSE(r.Find("C3")->holds);
+  StabilityReport r = CheckGains(p.Setup(), MakeGains(5, 0.1, 25, 12, {600, 20, 15}));
+  EXPECT_DOUBLE_EQ(r.Find(CriterionId::kC2)->value, -25.5);
+  EXPECT_DOUBLE_EQ(r.Find(CriterionId::kC2)->margin, -25.5);
+  EXPECT_FALSE(r.Find(CriterionId::kC2)->holds);
+  EXPECT_DOUBLE_EQ(r.Find(CriterionId::kC3)->value, 25);
+  EXPECT_DOUBLE_EQ(r.Find(CriterionId::kC3)->margin, -47.5);
+  EXPECT_FALSE(r.Find(CriterionId::kC3)->holds);
   EXPECT_FALSE(r.AllHold());
   // Gamma_bar = 600 - (400 + 100) - 1/2 = 99.5;  25 - (25 + 1)/2 = 12.
-  r = CheckGains(p, MakeGains(5, 0.1, 25, 5, {600, 20, 10}));
-  EXPECT_DOUBLE_EQ(r.Find("C2")->margin, 99.5);
-  EXPECT_DOUBLE_EQ(r.Find("C3")->margin, 12);
-  EXPECT_TRUE(r.Find("C2")->holds && r.Find("C3")->holds);
+  r = CheckGains(p.Setup(), MakeGains(5, 0.1, 25, 5, {600, 20, 10}));
+  EXPECT_DOUBLE_EQ(r.Find(CriterionId::kC2)->margin, 99.5);
+  EXPECT_DOUBLE_EQ(r.Find(CriterionId::kC3)->margin, 12);
+  EXPECT_TRUE(r.Find(CriterionId::kC2)->holds && r.Find(CriterionId::kC3)->holds);
   // q = 0: Gamma_bar = Gamma_0 - 1/2.
-  EXPECT_DOUBLE_EQ(CheckGains(p, MakeGains(5, 0.1, 25, 5, {10})).Find("C2")->margin, 9.5);
+  EXPECT_DOUBLE_EQ(CheckGains(p.Setup(), MakeGains(5, 0.1, 25, 5, {10})).Find(CriterionId::kC2)->margin, 9.5);
 }
 
 TEST(CheckGains, C4TakesTheSmallestOfTheGainsAndEta) {
   const Problem p = MakeProblem();
-  EXPECT_DOUBLE_EQ(CheckGains(p, MakeGains(5, 0.1, 25, 5, {600, 20})).Find("C4")->margin, 0.1);
+  EXPECT_DOUBLE_EQ(CheckGains(p.Setup(), MakeGains(5, 0.1, 25, 5, {600, 20})).Find(CriterionId::kC4)->margin, 0.1);
   // eta = delta1 F11 + delta2 F21 = 1 * 4 - 1 * 6 = -2 is the smallest.
-  const Criterion* c4 = CheckGains(p, MakeGains(1, -1, 25, 5, {600, 20})).Find("C4");
-  EXPECT_DOUBLE_EQ(c4->margin, -2);
-  EXPECT_FALSE(c4->holds);
-  EXPECT_NE(c4->note.find("eta = -2"), std::string::npos) << c4->note;
-  EXPECT_FALSE(CheckGains(p, MakeGains(5, 0.1, 25, 5, {600, 0})).Find("C4")->holds);
+  const Criterion c4 = *CheckGains(p.Setup(), MakeGains(1, -1, 25, 5, {600, 20})).Find(CriterionId::kC4);  // a copy: the report is a temporary
+  EXPECT_DOUBLE_EQ(c4.margin, -2);
+  EXPECT_FALSE(c4.holds);
+  EXPECT_NE(c4.note.find("eta = -2"), std::string::npos) << c4.note;
+  EXPECT_FALSE(CheckGains(p.Setup(), MakeGains(5, 0.1, 25, 5, {600, 0})).Find(CriterionId::kC4)->holds);
 }
 
 TEST(CheckGains, C5FlagsThePrintedFplusAndNamesThePseudoInverse) {
-  const Criterion* ok = CheckGains(MakeProblem(), MakeProblem().baseline).Find("C5");
-  EXPECT_TRUE(ok->holds);
-  EXPECT_NEAR(ok->value, 1.0, 1e-15);
+  const Criterion ok = *CheckGains(MakeProblem().Setup(), MakeProblem().baseline).Find(CriterionId::kC5);  // a copy: the report is a temporary
+  EXPECT_TRUE(ok.holds);
+  EXPECT_NEAR(ok.value, 1.0, 1e-15);
 
   const Problem printed = MakeProblem("", "Fplus = [1.6, 0.8]\n");
-  const Criterion* c5 = CheckGains(printed, printed.baseline).Find("C5");
-  EXPECT_FALSE(c5->holds);
-  EXPECT_NEAR(c5->value, 11.2, 1e-12);  // 1.6 * 4 + 0.8 * 6
-  EXPECT_NEAR(c5->margin, 1e-9 - 10.2, 1e-12);
-  EXPECT_NE(c5->note.find("not the pseudo-inverse"), std::string::npos) << c5->note;
-  EXPECT_NE(c5->note.find("[1/13, 3/26]"), std::string::npos) << c5->note;
+  const Criterion c5 = *CheckGains(printed.Setup(), printed.baseline).Find(CriterionId::kC5);  // a copy: the report is a temporary
+  EXPECT_FALSE(c5.holds);
+  EXPECT_NEAR(c5.value, 11.2, 1e-12);  // 1.6 * 4 + 0.8 * 6
+  EXPECT_NEAR(c5.margin, 1e-9 - 10.2, 1e-12);
+  EXPECT_NE(c5.note.find("not the pseudo-inverse"), std::string::npos) << c5.note;
+  EXPECT_NE(c5.note.find("[1/13, 3/26]"), std::string::npos) << c5.note;
 
   const Problem stated = MakeProblem("", "Fplus = [0.07692307692307693, 0.11538461538461539]\n");
-  EXPECT_TRUE(CheckGains(stated, stated.baseline).Find("C5")->holds);
+  EXPECT_TRUE(CheckGains(stated.Setup(), stated.baseline).Find(CriterionId::kC5)->holds);
   const Problem left = MakeProblem("", "Fplus = [0.25, 0.0]\n");  // F+ F = 1, not Moore-Penrose
-  const Criterion* l5 = CheckGains(left, left.baseline).Find("C5");
-  EXPECT_TRUE(l5->holds);
-  EXPECT_NE(l5->note.find("left inverse"), std::string::npos) << l5->note;
+  const Criterion l5 = *CheckGains(left.Setup(), left.baseline).Find(CriterionId::kC5);  // a copy: the report is a temporary
+  EXPECT_TRUE(l5.holds);
+  EXPECT_NE(l5.note.find("left inverse"), std::string::npos) << l5.note;
 }
 
 TEST(CheckGains, D1IsTheSampledReachingLawBound) {
   // sat: (K + L/phi) h = (25 + 50 / 0.01) 1e-4 = 0.5025.
   const Problem sat = MakeProblem("switch = \"sat\"\nphi = 0.01\nh = 1e-4\n");
-  const Criterion* d1 = CheckGains(sat, MakeGains(5, 0.1, 25, 50, {50})).Find("D1");
-  EXPECT_NEAR(d1->value, 0.5025, kExact);
-  EXPECT_NEAR(d1->margin, 1.4975, kExact);
-  EXPECT_TRUE(d1->holds);
+  const Criterion d1 = *CheckGains(sat.Setup(), MakeGains(5, 0.1, 25, 50, {50})).Find(CriterionId::kD1);  // a copy: the report is a temporary
+  EXPECT_NEAR(d1.value, 0.5025, kExact);
+  EXPECT_NEAR(d1.margin, 1.4975, kExact);
+  EXPECT_TRUE(d1.holds);
   // The paper's roll ramp sat column, L = 250: (25 + 25000) 1e-4 = 2.5025 > 2.
-  EXPECT_NEAR(CheckGains(sat, MakeGains(50, 0.1, 25, 250, {500, 10})).Find("D1")->margin,
+  EXPECT_NEAR(CheckGains(sat.Setup(), MakeGains(50, 0.1, 25, 250, {500, 10})).Find(CriterionId::kD1)->margin,
               -0.5025, kExact);
   // sgn: K h.
   const Problem sgn = MakeProblem("switch = \"sgn\"\nh = 1e-3\n");
-  EXPECT_NEAR(CheckGains(sgn, MakeGains(5, 0.1, 2500, 50, {50})).Find("D1")->value, 2.5, kExact);
+  EXPECT_NEAR(CheckGains(sgn.Setup(), MakeGains(5, 0.1, 2500, 50, {50})).Find(CriterionId::kD1)->value, 2.5, kExact);
 }
 
 // ---- D2 ----------------------------------------------------------------------------------
@@ -410,17 +411,17 @@ TEST(ObserverSpectralRadius, CatchesHurwitzGainsThatAreUnstableAtTheSamplePeriod
   EXPECT_LT(ObserverSpectralRadius(Sim(Quadrature::kEuler, 1e-3), g), kTripleRootError);
   // In the closed loop: at h = 1e-3 the observer (and so the rollout) diverges, and C6 fails.
   const Problem p1 = MakeProblem("h = 1e-3\nT = 1.0\nswitch = \"sat\"\n");
-  const StabilityReport r1 = CheckStability(p1, g, 1);
-  EXPECT_TRUE(r1.Find("C1")->holds);
-  EXPECT_TRUE(r1.Find("D1")->holds);  // (200 + 1/0.01) 1e-3 = 0.3
-  EXPECT_FALSE(r1.Find("D2")->holds);
-  EXPECT_NEAR(r1.Find("D2")->value, slow, 0.0);
-  EXPECT_FALSE(r1.Find("C6")->holds);
-  EXPECT_NE(r1.Find("C6")->note.find("diverged"), std::string::npos);
+  const StabilityReport r1 = CheckStability(p1.Setup(), p1.scenarios, g, 1);
+  EXPECT_TRUE(r1.Find(CriterionId::kC1)->holds);
+  EXPECT_TRUE(r1.Find(CriterionId::kD1)->holds);  // (200 + 1/0.01) 1e-3 = 0.3
+  EXPECT_FALSE(r1.Find(CriterionId::kD2)->holds);
+  EXPECT_NEAR(r1.Find(CriterionId::kD2)->value, slow, 0.0);
+  EXPECT_FALSE(r1.Find(CriterionId::kC6)->holds);
+  EXPECT_NE(r1.Find(CriterionId::kC6)->note.find("diverged"), std::string::npos);
   const Problem p2 = MakeProblem("h = 1e-4\nT = 1.0\nswitch = \"sat\"\n");
-  const StabilityReport r2 = CheckStability(p2, g, 1);
-  EXPECT_TRUE(r2.Find("D2")->holds);
-  EXPECT_TRUE(r2.Find("C6")->holds);
+  const StabilityReport r2 = CheckStability(p2.Setup(), p2.scenarios, g, 1);
+  EXPECT_TRUE(r2.Find(CriterionId::kD2)->holds);
+  EXPECT_TRUE(r2.Find(CriterionId::kC6)->holds);
 }
 
 TEST(ObserverSpectralRadius, ApproachesTheContinuousDecayAtSmallSteps) {
@@ -468,17 +469,17 @@ TEST(ObserverSpectralRadius, UsesTheReducedStateWithoutArtefactModes) {
   // D2 reports it as marginal (margin 0, fails), not as 1 - 2e-15 "holds", just like C1.
   for (const char* quad : {"simpson", "trapezoid", "euler"}) {
     const Problem pq = MakeProblem(std::string("quadrature = \"") + quad + "\"\n");
-    const StabilityReport r = CheckGains(pq, MakeGains(5, 0.1, 200, 10, {600, 20, 0}));
-    EXPECT_FALSE(r.Find("D2")->holds) << quad;
-    EXPECT_EQ(r.Find("D2")->margin, 0.0) << quad;
-    EXPECT_NEAR(r.Find("D2")->value, 1.0, 1e-12) << quad;
-    EXPECT_FALSE(r.Find("C1")->holds) << quad;
+    const StabilityReport r = CheckGains(pq.Setup(), MakeGains(5, 0.1, 200, 10, {600, 20, 0}));
+    EXPECT_FALSE(r.Find(CriterionId::kD2)->holds) << quad;
+    EXPECT_EQ(r.Find(CriterionId::kD2)->margin, 0.0) << quad;
+    EXPECT_NEAR(r.Find(CriterionId::kD2)->value, 1.0, 1e-12) << quad;
+    EXPECT_FALSE(r.Find(CriterionId::kC1)->holds) << quad;
   }
   // simpson-window is analysed as simpson.
   SimulationOptions w = s;
   w.quadrature = Quadrature::kSimpsonWindow;
   EXPECT_EQ(ObserverSpectralRadius(w, g), ObserverSpectralRadius(s, g));
-  EXPECT_NE(CheckGains(MakeProblem("quadrature = \"simpson-window\"\n"), g).Find("D2")->note.find(
+  EXPECT_NE(CheckGains(MakeProblem("quadrature = \"simpson-window\"\n").Setup(), g).Find(CriterionId::kD2)->note.find(
                 "simpson-window checked with the simpson"),
             std::string::npos);
   EXPECT_THROW(ObserverStepMap(s, g, 1), std::invalid_argument);
@@ -496,15 +497,16 @@ std::vector<std::string> PaperPresets() {
 
 TEST(CheckStability, RollChirpSgnFailsC2AsSpecSevenSays) {
   const Problem p = LoadProblem(SourcePath("problems/paper/roll-chirp-sgn.toml"));
-  const StabilityReport r = CheckStability(p, p.baseline, 2);
-  EXPECT_FALSE(r.Find("C2")->holds);
-  EXPECT_DOUBLE_EQ(r.Find("C2")->margin, 600 - 400 - 225 - 0.5);
-  EXPECT_FALSE(r.Find("C3")->holds);
-  EXPECT_DOUBLE_EQ(r.Find("C3")->margin, 25 - (100.0 * 100 + 1) / 2);
-  for (const char* id : {"C1", "C4", "C5", "C6", "D1", "D2"})
-    EXPECT_TRUE(r.Find(id)->holds) << id;
-  EXPECT_GT(r.Find("C6")->value, 0.4);  // the 0.4 rad step, a little overshoot
-  EXPECT_LT(r.Find("C6")->value, kPi / 2);
+  const StabilityReport r = CheckStability(p.Setup(), p.scenarios, p.baseline, 2);
+  EXPECT_FALSE(r.Find(CriterionId::kC2)->holds);
+  EXPECT_DOUBLE_EQ(r.Find(CriterionId::kC2)->margin, 600 - 400 - 225 - 0.5);
+  EXPECT_FALSE(r.Find(CriterionId::kC3)->holds);
+  EXPECT_DOUBLE_EQ(r.Find(CriterionId::kC3)->margin, 25 - (100.0 * 100 + 1) / 2);
+  using C = CriterionId;
+  for (CriterionId id : {C::kC1, C::kC4, C::kC5, C::kC6, C::kD1, C::kD2})
+    EXPECT_TRUE(r.Find(id)->holds) << ToString(id);
+  EXPECT_GT(r.Find(CriterionId::kC6)->value, 0.4);  // the 0.4 rad step, a little overshoot
+  EXPECT_LT(r.Find(CriterionId::kC6)->value, kPi / 2);
   EXPECT_FALSE(r.AllHold());
 }
 
@@ -514,17 +516,18 @@ TEST(CheckStability, ThePaperGainsFailC2OnChirpRowsAndC3AlmostEverywhere) {
   int c3_fails = 0;
   for (const std::string& path : presets) {
     const Problem p = LoadProblem(path);
-    const StabilityReport r = CheckStability(p, p.baseline, 2);
+    const StabilityReport r = CheckStability(p.Setup(), p.scenarios, p.baseline, 2);
     const bool roll_pitch_chirp = (p.channel == Channel::kRoll || p.channel == Channel::kPitch) &&
                                   p.scenarios[0].family == Family::kChirp;
-    EXPECT_EQ(r.Find("C2")->holds, !roll_pitch_chirp) << p.name;
-    c3_fails += r.Find("C3")->holds ? 0 : 1;
+    EXPECT_EQ(r.Find(CriterionId::kC2)->holds, !roll_pitch_chirp) << p.name;
+    c3_fails += r.Find(CriterionId::kC3)->holds ? 0 : 1;
     // Continuous-time Hurwitz and stable at the paper's h = 1e-4 (D2), positive, F+ correct.
-    for (const char* id : {"C1", "C4", "C5", "C6", "D2"}) {
-      EXPECT_TRUE(r.Find(id)->holds) << p.name << " " << id;
+    using C = CriterionId;
+    for (CriterionId id : {C::kC1, C::kC4, C::kC5, C::kC6, C::kD2}) {
+      EXPECT_TRUE(r.Find(id)->holds) << p.name << " " << ToString(id);
     }
     if (p.channel == Channel::kYaw || p.channel == Channel::kAltitude) {
-      EXPECT_DOUBLE_EQ(r.Find("C6")->margin, kPi / 2) << p.name;
+      EXPECT_DOUBLE_EQ(r.Find(CriterionId::kC6)->margin, kPi / 2) << p.name;
     }
   }
   EXPECT_EQ(c3_fails, 31);  // only roll-constant-sgn (K = 25, L = 5) satisfies K > (L^2+1)/2

@@ -13,7 +13,8 @@
 #include "dobtc/rollout.hpp"
 #include "dobtc/search_space.hpp"
 #include "dobtc/stability.hpp"
-#include "internal/tune_context.hpp"
+#include "dobtc/json_io.hpp"
+#include "tune_context.hpp"
 #include "support/cli_runner.hpp"
 #include "support/closed_loop_fixtures.hpp"
 
@@ -215,10 +216,11 @@ TEST(Tune, NeverReportsAViolatedCriterionAsMet) {
   const TuneSummary s = Tune(p, o);
   ASSERT_TRUE(s.found_feasible);
   EXPECT_LT(s.best.cost, s.baseline.cost);
-  const StabilityReport r = CheckStability(p, s.best.gains);
-  for (const char* id : {"C1", "C2", "C3", "C4", "D1", "D2"}) {
-    ASSERT_NE(r.Find(id), nullptr) << id;
-    EXPECT_TRUE(r.Find(id)->holds) << id << " margin " << r.Find(id)->margin;
+  const StabilityReport r = CheckStability(p.Setup(), p.scenarios, s.best.gains);
+  using C = CriterionId;
+  for (CriterionId id : {C::kC1, C::kC2, C::kC3, C::kC4, C::kD1, C::kD2}) {
+    ASSERT_NE(r.Find(id), nullptr) << ToString(id);
+    EXPECT_TRUE(r.Find(id)->holds) << ToString(id) << " margin " << r.Find(id)->margin;
   }
   // The hard limits: no more actuator or chattering than the baseline, scenario by scenario.
   const Evaluation check = ObjectiveEvaluator(p, 2).Evaluate(s.best.gains);

@@ -7,7 +7,7 @@
 #include <iostream>
 #include <memory>
 
-#include "cli/commands.hpp"
+#include "commands.hpp"
 #include "dobtc/report.hpp"
 
 namespace dobtc::cli {

@@ -7,7 +7,7 @@
 #include <iostream>
 #include <vector>
 
-#include "cli/commands.hpp"
+#include "commands.hpp"
 #include "dobtc/atomic_file.hpp"
 #include "dobtc/errors.hpp"
 

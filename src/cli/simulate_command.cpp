@@ -9,8 +9,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cli/commands.hpp"
-#include "cli/tables.hpp"
+#include "commands.hpp"
+#include "tables.hpp"
 #include "dobtc/json_io.hpp"
 #include "dobtc/batch.hpp"
 #include "dobtc/errors.hpp"

@@ -1,4 +1,4 @@
-#include "cli/tables.hpp"
+#include "tables.hpp"
 
 #include <cstdio>
 

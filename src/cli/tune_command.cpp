@@ -13,7 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cli/commands.hpp"
+#include "commands.hpp"
 #include "dobtc/errors.hpp"
 #include "dobtc/json_io.hpp"
 #include "dobtc/problem.hpp"
@@ -45,7 +45,7 @@ nlohmann::ordered_json PointJson(const Problem& p, const Evaluation& e, int thre
   j["cost"] = JsonNumber(e.cost);
   j["feasible"] = e.feasible;
   j["max_violation"] = e.max_violation;
-  const StabilityReport r = CheckStability(p, e.gains, threads);
+  const StabilityReport r = CheckStability(p.Setup(), p.scenarios, e.gains, threads);
   j["criteria"] = CriteriaToJson(r.criteria);
   j["scenarios"] = nlohmann::ordered_json::array();
   for (std::size_t s = 0; s < e.metrics.size(); ++s)

@@ -9,7 +9,7 @@
 
 #include "dobtc/problem.hpp"
 #include "dobtc/tuner.hpp"
-#include "report/report_internal.hpp"
+#include "report_internal.hpp"
 
 namespace dobtc::report {
 namespace {

@@ -10,7 +10,7 @@
 #include <sys/wait.h>
 
 #include "dobtc/atomic_file.hpp"
-#include "report/report_internal.hpp"
+#include "report_internal.hpp"
 
 namespace dobtc::report {
 namespace {

@@ -13,10 +13,10 @@
 
 #include "dobtc/batch.hpp"
 #include "dobtc/closed_loop.hpp"
-#include "dobtc/metrics.hpp"
+#include "dobtc/metrics_accumulator.hpp"
 #include "dobtc/problem.hpp"
 #include "dobtc/rollout.hpp"
-#include "report/report_internal.hpp"
+#include "report_internal.hpp"
 
 namespace dobtc::report {
 namespace {

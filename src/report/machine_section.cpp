@@ -12,7 +12,7 @@
 #include <omp.h>
 
 #include "dobtc/batch.hpp"
-#include "report/report_internal.hpp"
+#include "report_internal.hpp"
 
 #ifndef DOBTC_CXX_COMPILER
 #define DOBTC_CXX_COMPILER "unknown"

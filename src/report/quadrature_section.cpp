@@ -10,7 +10,7 @@
 #include "dobtc/json_io.hpp"
 #include "dobtc/problem.hpp"
 #include "dobtc/rollout.hpp"
-#include "report/report_internal.hpp"
+#include "report_internal.hpp"
 
 namespace dobtc::report {
 namespace {

@@ -13,7 +13,8 @@
 #include <thread>
 
 #include "dobtc/errors.hpp"
-#include "report/report_internal.hpp"
+#include "report_internal.hpp"
+#include "dobtc/format.hpp"
 
 namespace dobtc {
 namespace report {
@@ -64,13 +65,7 @@ std::string Table::Csv() const {
   return out;
 }
 
-std::string Fmt(double v, int digits) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-  return buf;
-}
+std::string Fmt(double v, int digits) { return FormatNumber(v, digits); }
 
 std::string Fixed(double v, int decimals) {
   if (!std::isfinite(v)) return Fmt(v);

@@ -11,7 +11,8 @@
 
 #include "dobtc/problem.hpp"
 #include "dobtc/rollout.hpp"
-#include "report/report_internal.hpp"
+#include "report_internal.hpp"
+#include "dobtc/format.hpp"
 
 namespace dobtc::report {
 namespace {
@@ -21,12 +22,6 @@ std::string Capitalised(std::string s) {
   return s;
 }
 
-std::string GainsText(const Gains& g) {
-  std::string s = "delta1 " + Fmt(g.delta1) + ", delta2 " + Fmt(g.delta2) + ", K " + Fmt(g.K) +
-                  ", L " + Fmt(g.L) + ", Gamma [";
-  for (std::size_t i = 0; i < g.Gamma.size(); ++i) s += (i ? ", " : "") + Fmt(g.Gamma[i]);
-  return s + "]";
-}
 
 const char* UnitOf(const std::string& channel) {
   return channel == "altitude" ? "m" : "rad";
@@ -70,7 +65,7 @@ Section ReproductionSection(Context& ctx) {
         opt.trajectory = &traj[i];
         opt.trajectory_stride = 1;  // every sample: U's envelope per stride window below
         m[i] = SimulateRollout(p.Setup(), p.baseline, p.scenarios.at(0), opt);
-        metrics.Add({ch, fam, sw[i], GainsText(p.baseline), Fmt(m[i].ITAE, 5),
+        metrics.Add({ch, fam, sw[i], GainsText(p.baseline, GainsStyle::kNamed, 4), Fmt(m[i].ITAE, 5),
                      Fmt(m[i].est_rms, 5), Fmt(m[i].u_max, 5), Fmt(m[i].tv_per_s, 5),
                      Fmt(m[i].ss_err, 4), m[i].diverged ? "**yes**" : "no"});
         headline.push_back({{"preset", stem + "-" + sw[i]},

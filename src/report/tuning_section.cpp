@@ -11,7 +11,8 @@
 #include "dobtc/problem.hpp"
 #include "dobtc/stability.hpp"
 #include "dobtc/tuner.hpp"
-#include "report/report_internal.hpp"
+#include "report_internal.hpp"
+#include "dobtc/format.hpp"
 
 namespace dobtc::report {
 namespace {
@@ -43,11 +44,11 @@ Margins MarginsOf(const StabilityReport& r) {
   Margins m;
   m.min_margin = std::numeric_limits<double>::infinity();
   for (const Criterion& c : r.criteria) {
-    if (!c.holds) m.failing += (m.failing.empty() ? "" : ", ") + c.id;
+    if (!c.holds) m.failing += (m.failing.empty() ? "" : ", ") + std::string(c.Name());
     // C5 (F+ F = 1) has the constant margin 1e-9 whenever it holds: not informative.
-    if (c.id != "C5" && c.margin < m.min_margin) {
+    if (c.id != CriterionId::kC5 && c.margin < m.min_margin) {
       m.min_margin = c.margin;
-      m.min_id = c.id;
+      m.min_id = std::string(c.Name());
     }
   }
   if (m.failing.empty()) m.failing = "none";
@@ -66,11 +67,6 @@ struct TuneRow {
 
 std::string Arrow(double a, double b, int digits = 4) { return Fmt(a, digits) + " → " + Fmt(b, digits); }
 
-std::string GammaText(const Gains& g) {
-  std::string s = "[";
-  for (std::size_t i = 0; i < g.Gamma.size(); ++i) s += (i ? ", " : "") + Fmt(g.Gamma[i], 5);
-  return s + "]";
-}
 
 TuneRow RunOne(const Context& ctx, const std::string& path, const std::string& kind, long budget) {
   const Problem p = LoadProblem(path);
@@ -87,8 +83,8 @@ TuneRow RunOne(const Context& ctx, const std::string& path, const std::string& k
   const TuneSummary& s = r.summary;
   r.base = Aggregate(s.baseline);
   r.tuned = Aggregate(s.best);
-  r.base_margins = MarginsOf(CheckStability(p, s.baseline.gains, 2));
-  r.tuned_margins = MarginsOf(CheckStability(p, s.best.gains, 2));
+  r.base_margins = MarginsOf(CheckStability(p.Setup(), p.scenarios, s.baseline.gains, 2));
+  r.tuned_margins = MarginsOf(CheckStability(p.Setup(), p.scenarios, s.best.gains, 2));
   r.ratio = s.best.cost / s.baseline.cost;
   double last = std::numeric_limits<double>::infinity();
   for (const HistoryRow& h : s.history) {
@@ -280,7 +276,7 @@ Section TuningSection(Context& ctx) {
       const Gains& g = r.summary.best.gains;
       std::string stages;
       for (const auto& st : r.summary.stages) stages += (stages.empty() ? "" : "; ") + st;
-      t.Add({r.name, Fmt(g.delta1, 5), Fmt(g.delta2, 5), Fmt(g.K, 5), Fmt(g.L, 5), GammaText(g),
+      t.Add({r.name, Fmt(g.delta1, 5), Fmt(g.delta2, 5), Fmt(g.K, 5), Fmt(g.L, 5), GammaText(g, 5),
              stages});
     }
     md << "### Tuned gains\n\n" << t.Markdown() << "\n";

@@ -36,14 +36,19 @@ DisturbanceCoefficients<double> CoefficientsOf(const Disturbance& d) {
   return c;
 }
 
+std::vector<DisturbanceParameter> FamilyParameters(Family family) {
+  std::vector<DisturbanceParameter> out;
+  for (const FamilyInfo& f : kFamilyTable)
+    if (f.family == family)
+      for (int i = 0; i < f.count; ++i)
+        out.push_back(kDisturbanceParameters[static_cast<std::size_t>(f.parameters[i])]);
+  return out;
+}
+
 std::vector<std::string> FamilyParameterNames(Family family) {
-  switch (family) {
-    case Family::kConstant: return {"d0"};
-    case Family::kRamp: return {"d0", "d1"};
-    case Family::kParabolic: return {"d0", "d1", "d2"};
-    case Family::kChirp: return {"v", "A", "f0", "f1", "Tc"};
-  }
-  return {};
+  std::vector<std::string> out;
+  for (const DisturbanceParameter& p : FamilyParameters(family)) out.emplace_back(p.name);
+  return out;
 }
 
 std::uint64_t SplitMix64::Next() {
@@ -60,22 +65,13 @@ std::vector<Disturbance> SampleScenarios(const ScenarioSpec& s) {
     if (r.IsPoint()) return r.lo;
     return r.lo + (r.hi - r.lo) * rng.Uniform();
   };
+  const std::vector<DisturbanceParameter> params = FamilyParameters(s.family);
   std::vector<Disturbance> out;
   out.reserve(static_cast<std::size_t>(s.count));
   for (int i = 0; i < s.count; ++i) {
     Disturbance d;
     d.family = s.family;
-    switch (s.family) {  // draw order = FamilyParameterNames
-      case Family::kConstant: d.d0 = draw(s.d0); break;
-      case Family::kRamp: d.d0 = draw(s.d0); d.d1 = draw(s.d1); break;
-      case Family::kParabolic:
-        d.d0 = draw(s.d0); d.d1 = draw(s.d1); d.d2 = draw(s.d2);
-        break;
-      case Family::kChirp:
-        d.v = draw(s.v); d.A = draw(s.A); d.f0 = draw(s.f0); d.f1 = draw(s.f1);
-        d.Tc = draw(s.Tc);
-        break;
-    }
+    for (const DisturbanceParameter& p : params) d.*p.value = draw(s.*p.range);  // draw order
     out.push_back(d);
   }
   return out;

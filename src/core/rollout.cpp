@@ -4,6 +4,7 @@
 #include <string>
 
 #include "dobtc/closed_loop.hpp"
+#include "dobtc/metrics_accumulator.hpp"
 
 namespace dobtc {
 

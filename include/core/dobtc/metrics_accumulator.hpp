@@ -1,41 +1,16 @@
 #pragma once
-/// \file metrics.hpp
-/// The metrics of one rollout (SPEC 6), rectangle rule over k = 0..N-1, e_k = xa_k - r(t_k):
-///   ISE = sum e_k^2 h,  IAE = sum |e_k| h,  ITAE = sum t_k |e_k| h,
-///   est_rms = sqrt(sum (dhat_k - d(t_k))^2 h / T),  effort = sum U_k^2 h,  u_max = max |U_k|,
-///   tv_per_s = sum_{k>=1} |U_k - U_{k-1}| / T  (chattering),
-///   ss_err = mean |e_k| over the last max(1, floor(N/10)) samples.
-/// Extra: zeta_crossings = sign changes of the sliding variable (a chattering count);
-/// xa_max_abs = max |xa_k| (Assumption 3 / check C6 for the roll and pitch channels).
-/// A rollout diverges if any state is non-finite or |xa| > 1e6; it then reports diverged,
-/// the time, and every metric is +inf (its cost is +inf, never a silent number).
+/// \file metrics_accumulator.hpp
+/// The loop sink that accumulates the SPEC 6 metrics (metrics.hpp) of a rollout as it runs,
+/// for T = double (scalar path) or Pack<N> (batch path, one rollout per lane).
 
 #include <cmath>
 #include <limits>
-#include <string>
-#include <vector>
 
 #include "dobtc/closed_loop.hpp"
+#include "dobtc/metrics.hpp"
 #include "dobtc/pack.hpp"
 
 namespace dobtc {
-
-/// |xa| above this is divergence (SPEC 6).
-constexpr double kDivergenceBound = 1e6;
-
-struct Metrics {
-  double ISE = 0, IAE = 0, ITAE = 0, est_rms = 0, effort = 0, u_max = 0, tv_per_s = 0,
-         ss_err = 0;
-  double zeta_crossings = 0;
-  double xa_max_abs = 0;
-  bool diverged = false;
-  double diverged_at = 0;  ///< t_k of the first non-finite / out-of-bound sample [s]
-
-  /// The named metric ("ISE", "IAE", ...); throws std::invalid_argument for an unknown name.
-  double Get(const std::string& name) const;
-  /// The names Get accepts, in SPEC 6 order.
-  static const std::vector<std::string>& Names();
-};
 
 /// A sink for RunClosedLoop that accumulates SPEC 6 metrics, for T = double or Pack<N>.
 template <typename T>

@@ -2,13 +2,11 @@
 /// \file gains.hpp
 /// The design constants of one channel: the sliding surface (delta1, delta2), the reaching law
 /// (K, L) and the observer gains Gamma_0..Gamma_q (eq. 5, 14). Read and written as the JSON
-/// object {"delta1", "delta2", "K", "L", "Gamma"} (SPEC 9, `--gains` and tune's gains.json).
+/// object {"delta1", "delta2", "K", "L", "Gamma"} (SPEC 9, `--gains` and tune's gains.json;
+/// the JSON readers live in the io layer, json_io.hpp).
 
 #include <array>
-#include <string>
 #include <vector>
-
-#include <nlohmann/json_fwd.hpp>
 
 namespace dobtc {
 
@@ -40,11 +38,5 @@ struct GainsT {
 /// Gains converted to double kernel gains; throws std::invalid_argument if the order is out of
 /// 0..kMaxObserverOrder.
 GainsT<double> ToKernelGains(const Gains& g);
-
-/// Parses {"delta1", "delta2", "K", "L", "Gamma"}; `where` names the source in messages.
-/// Throws dobtc::InputError on a missing or mistyped key or an unknown key.
-Gains GainsFromJson(const nlohmann::json& j, const std::string& where);
-/// Reads a gains JSON file (throws InputError naming the file).
-Gains LoadGainsFile(const std::string& path);
 
 }  // namespace dobtc

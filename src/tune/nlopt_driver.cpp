@@ -8,7 +8,7 @@
 #include <exception>
 #include <limits>
 
-#include "internal/tune_context.hpp"
+#include "tune_context.hpp"
 
 namespace dobtc::internal {
 namespace {

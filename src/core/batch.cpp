@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "dobtc/closed_loop.hpp"
+#include "dobtc/metrics_accumulator.hpp"
 #include "dobtc/pack.hpp"
 #include "dobtc/rollout.hpp"
 

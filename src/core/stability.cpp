@@ -14,6 +14,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "dobtc/batch.hpp"
+#include "dobtc/format.hpp"
 #include "dobtc/observer.hpp"
 
 namespace dobtc {
@@ -48,15 +49,11 @@ constexpr double kAttitudeBound = kPi / 2.0;
 /// eq. (54) as printed: F+ = [1.6, 0.8] for F = [4, 6] (F+ F = 11.2, not a pseudo-inverse).
 constexpr double kPrintedFplus[2] = {1.6, 0.8};
 
-std::string Num(double x) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.6g", x);
-  return buf;
-}
+std::string Num(double x) { return FormatNumber(x); }
 
 std::string Pair(double a, double b) { return "[" + Num(a) + ", " + Num(b) + "]"; }
 
-Criterion Make(const char* id, double value, double margin, std::string note) {
+Criterion Make(CriterionId id, double value, double margin, std::string note) {
   Criterion c;
   c.id = id;
   c.value = value;
@@ -164,7 +161,7 @@ Criterion CheckHurwitz(const Gains& gains, StabilityReport* report) {
     status = "marginal: a root with |Re| below " + Num(kRootRealTolerance) + " x |root|";
   else
     status = "Hurwitz (Routh first column all > 0)";
-  return Make("C1", max_re, margin,
+  return Make(CriterionId::kC1, max_re, margin,
               status + "; eq. 6 as printed is misprinted; checked p(s) = s^{q+1} + Gamma_0 s^q "
                        "+ ... + Gamma_q (SPEC 3)");
 }
@@ -173,14 +170,14 @@ Criterion CheckGammaBar(const Gains& gains) {
   // eq. (22), (49), (53): Gamma_bar = Gamma_0 - sum_{j>=1} Gamma_j^2 - 1/2 > 0.
   double gamma_bar = gains.Gamma.at(0) - 0.5;
   for (std::size_t j = 1; j < gains.Gamma.size(); ++j) gamma_bar -= gains.Gamma[j] * gains.Gamma[j];
-  return Make("C2", gamma_bar, gamma_bar,
+  return Make(CriterionId::kC2, gamma_bar, gamma_bar,
               "Gamma_bar = Gamma_0 - sum_{j>=1} Gamma_j^2 - 1/2 > 0 (eq. 22, 49, 53)");
 }
 
 Criterion CheckReachingGains(const Gains& gains) {
   // eq. (25), (49), (53): K > (L^2 + 1)/2.
   const double bound = (gains.L * gains.L + 1.0) / 2.0;
-  return Make("C3", gains.K, gains.K - bound,
+  return Make(CriterionId::kC3, gains.K, gains.K - bound,
               "K > (L^2 + 1)/2 = " + Num(bound) + " (eq. 25, 49, 53)");
 }
 
@@ -202,18 +199,19 @@ Criterion CheckPositivity(const Gains& gains, const ChannelModel& model) {
   std::string note = "delta1, delta2, K, L, eta = delta1 F11 + delta2 F21, Gamma_j > 0 "
                      "(eq. 12-14); smallest: " + items[imin].first + " = " + Num(m);
   if (!bad.empty()) note += "; not positive: " + bad;
-  return Make("C4", m, m, note);
+  return Make(CriterionId::kC4, m, m, note);
 }
 
-Criterion CheckPseudoInverse(const Problem& problem, const ChannelModel& model) {
+Criterion CheckPseudoInverse(const ChannelModel& model) {
   // eq. (54): F+ F = 1 for the F+ the observer uses.
   const double FpF = model.Fp1 * model.F11 + model.Fp2 * model.F21;
   const double margin = kPseudoInverseTolerance - std::fabs(FpF - 1.0);
-  const std::array<double, 2> P = PseudoInverse(problem.F);
-  const std::string F = Pair(problem.F[0], problem.F[1]);
+  const std::array<double, 2> Fv{model.F11, model.F21};
+  const std::array<double, 2> P = PseudoInverse(Fv);
+  const std::string F = Pair(Fv[0], Fv[1]);
   std::string note;
-  if (!problem.Fplus) {
-    note = "F+ = " + TruePseudoInverse(problem.F) + ", the pseudo-inverse of F = " + F +
+  if (!model.fplus_stated) {
+    note = "F+ = " + TruePseudoInverse(Fv) + ", the pseudo-inverse of F = " + F +
            " (F+ F = 1, eq. 54; the printed " + Pair(kPrintedFplus[0], kPrintedFplus[1]) +
            " is not one)";
   } else {
@@ -223,37 +221,38 @@ Criterion CheckPseudoInverse(const Problem& problem, const ChannelModel& model) 
       note = stated + " is the pseudo-inverse of F = " + F + " (F+ F = 1, eq. 54)";
     else if (margin > 0.0)
       note = stated + " is a left inverse of F = " + F + " (F+ F = 1, all the observer needs) "
-             "but not the pseudo-inverse " + TruePseudoInverse(problem.F) + " (eq. 54)";
+             "but not the pseudo-inverse " + TruePseudoInverse(Fv) + " (eq. 54)";
     else
       note = stated + " is not the pseudo-inverse of F = " + F + ": F+ F = " + Num(FpF) +
-             " != 1; the pseudo-inverse is " + TruePseudoInverse(problem.F) + " (eq. 54)";
+             " != 1; the pseudo-inverse is " + TruePseudoInverse(Fv) + " (eq. 54)";
   }
-  return Make("C5", FpF, margin, note);
+  return Make(CriterionId::kC5, FpF, margin, note);
 }
 
-Criterion CheckAttitude(const Problem& problem, const Gains& gains, int threads) {
+Criterion CheckAttitude(const LoopSetup& setup, const std::vector<Disturbance>& scenarios,
+                        const Gains& gains, int threads) {
   // Assumption 3: |roll|, |pitch| < pi/2 along the trajectory.
-  const std::string channel(ToString(problem.channel));
-  if (problem.channel != Channel::kRoll && problem.channel != Channel::kPitch)
-    return Make("C6", 0.0, kAttitudeBound,
+  const std::string channel(ToString(setup.model.channel));
+  if (setup.model.channel != Channel::kRoll && setup.model.channel != Channel::kPitch)
+    return Make(CriterionId::kC6, 0.0, kAttitudeBound,
                 "decoupled mode: roll and pitch stay 0 in the " + channel +
                     " channel, so |roll|, |pitch| < pi/2 holds (Assumption 3; not simulated)");
-  const std::vector<Metrics> metrics = SimulateBatch(problem.Setup(), {gains}, problem.scenarios,
+  const std::vector<Metrics> metrics = SimulateBatch(setup, {gains}, scenarios,
                                                      BatchOptions{threads, false});
   double worst = 0.0;
   for (std::size_t i = 0; i < metrics.size(); ++i) {
     if (metrics[i].diverged)
-      return Make("C6", kInf, -kInf,
+      return Make(CriterionId::kC6, kInf, -kInf,
                   "the rollout of scenario " + std::to_string(i) + " (" +
-                      std::string(ToString(problem.scenarios[i].family)) + ") diverged at t = " +
+                      std::string(ToString(scenarios[i].family)) + ") diverged at t = " +
                       Num(metrics[i].diverged_at) + " s, so |" + channel +
                       "| < pi/2 fails (Assumption 3)");
     worst = std::max(worst, metrics[i].xa_max_abs);
   }
-  return Make("C6", worst, kAttitudeBound - worst,
+  return Make(CriterionId::kC6, worst, kAttitudeBound - worst,
               "max |" + channel + "| = " + Num(worst) + " rad over " +
                   std::to_string(metrics.size()) + " simulated scenario(s) (T = " +
-                  Num(problem.sim.T) + " s) < pi/2 (Assumption 3)");
+                  Num(setup.sim.T) + " s) < pi/2 (Assumption 3)");
 }
 
 Criterion CheckSampledReachingLaw(const Gains& gains, const SimulationOptions& sim) {
@@ -261,11 +260,11 @@ Criterion CheckSampledReachingLaw(const Gains& gains, const SimulationOptions& s
   // reaching law is zeta_{k+1} ~ (1 - h (K + L/phi)) zeta_k; with sgn the linear part is K.
   if (sim.switch_function == SwitchFunction::kSgn) {
     const double v = gains.K * sim.h;
-    return Make("D1", v, kReachingLawBound - v,
+    return Make(CriterionId::kD1, v, kReachingLawBound - v,
                 "sampled reaching law (not in the paper): K h < 2 for sgn, h = " + Num(sim.h));
   }
   const double v = (gains.K + gains.L / sim.phi) * sim.h;
-  return Make("D1", v, kReachingLawBound - v,
+  return Make(CriterionId::kD1, v, kReachingLawBound - v,
               "sampled reaching law (not in the paper): (K + L/phi) h < 2 for " +
                   std::string(ToString(sim.switch_function)) + ", h = " + Num(sim.h) +
                   ", phi = " + Num(sim.phi));
@@ -290,7 +289,7 @@ Criterion CheckObserverRadius(const Gains& gains, const SimulationOptions& sim) 
       break;
   }
   const bool marginal = std::fabs(1.0 - r) <= kRadiusMarginalTolerance;
-  return Make("D2", r, marginal ? 0.0 : 1.0 - r,
+  return Make(CriterionId::kD2, r, marginal ? 0.0 : 1.0 - r,
               std::string(marginal ? "marginal (radius 1 to rounding): " : "") +
                   "spectral radius of the sampled observer's error map < 1 at h = " +
                   Num(sim.h) + " (not in the paper; " + how + ")");
@@ -448,32 +447,37 @@ bool StabilityReport::AllHold() const {
   return std::all_of(criteria.begin(), criteria.end(), [](const Criterion& c) { return c.holds; });
 }
 
-const Criterion* StabilityReport::Find(const std::string& id) const {
+const Criterion* StabilityReport::Find(CriterionId id) const& {
   for (const Criterion& c : criteria)
     if (c.id == id) return &c;
   return nullptr;
 }
 
-StabilityReport CheckGains(const Problem& problem, const Gains& gains) {
+std::optional<Criterion> StabilityReport::Find(CriterionId id) && {
+  const Criterion* c = static_cast<const StabilityReport&>(*this).Find(id);
+  return c ? std::optional<Criterion>(*c) : std::nullopt;
+}
+
+StabilityReport CheckGains(const LoopSetup& setup, const Gains& gains) {
   if (gains.Gamma.empty()) throw std::invalid_argument("gains: Gamma is empty");
-  const LoopSetup setup = problem.Setup();
   StabilityReport report;
   report.criteria.push_back(CheckHurwitz(gains, &report));
   report.criteria.push_back(CheckGammaBar(gains));
   report.criteria.push_back(CheckReachingGains(gains));
   report.criteria.push_back(CheckPositivity(gains, setup.model));
-  report.criteria.push_back(CheckPseudoInverse(problem, setup.model));
+  report.criteria.push_back(CheckPseudoInverse(setup.model));
   report.criteria.push_back(CheckSampledReachingLaw(gains, setup.sim));
   report.criteria.push_back(CheckObserverRadius(gains, setup.sim));
   return report;
 }
 
-StabilityReport CheckStability(const Problem& problem, const Gains& gains, int threads) {
+StabilityReport CheckStability(const LoopSetup& setup, const std::vector<Disturbance>& scenarios,
+                               const Gains& gains, int threads) {
   if (threads < 1) throw std::invalid_argument("CheckStability: threads must be >= 1");
-  StabilityReport report = CheckGains(problem, gains);
+  StabilityReport report = CheckGains(setup, gains);
   const auto c5 = std::find_if(report.criteria.begin(), report.criteria.end(),
-                               [](const Criterion& c) { return c.id == "C5"; });
-  report.criteria.insert(c5 + 1, CheckAttitude(problem, gains, threads));
+                               [](const Criterion& c) { return c.id == CriterionId::kC5; });
+  report.criteria.insert(c5 + 1, CheckAttitude(setup, scenarios, gains, threads));
   return report;
 }
 

@@ -447,9 +447,9 @@ class ProblemParser {
       for (const auto& p : names) mine = mine || key == p;
       if (mine) continue;
       std::vector<std::string> owners;
-      for (Family f : {Family::kConstant, Family::kRamp, Family::kParabolic, Family::kChirp})
-        for (const auto& p : FamilyParameterNames(f))
-          if (p == key) owners.emplace_back(ToString(f));
+      for (const FamilyInfo& f : kFamilyTable)
+        for (const auto& p : FamilyParameterNames(f.family))
+          if (p == key) owners.emplace_back(ToString(f.family));
       const std::string takes = std::string(ToString(spec.family)) + " takes " + Join(names);
       if (!owners.empty())
         s.Fail(key, "is a parameter of " + Join(owners) + ", not of family \"" +
@@ -459,13 +459,10 @@ class ProblemParser {
 
     // Unset parameters are the family's paper preset (SPEC 2).
     const Disturbance preset = Disturbance::PaperPreset(spec.family);
-    const std::pair<const char*, std::pair<Range*, double>> params[] = {
-        {"d0", {&spec.d0, preset.d0}}, {"d1", {&spec.d1, preset.d1}},
-        {"d2", {&spec.d2, preset.d2}}, {"v", {&spec.v, preset.v}},
-        {"A", {&spec.A, preset.A}},    {"f0", {&spec.f0, preset.f0}},
-        {"f1", {&spec.f1, preset.f1}}, {"Tc", {&spec.Tc, preset.Tc}}};
-    for (const auto& [key, slot] : params) {
-      const auto [range, preset_value] = slot;
+    for (const DisturbanceParameter& p : kDisturbanceParameters) {
+      const std::string key(p.name);
+      Range* range = &(spec.*p.range);
+      const double preset_value = preset.*p.value;
       *range = {preset_value, preset_value};
       if (const toml::node* n = s.Find(key)) *range = reader_.RangeOf(*n, s.Key(key));
     }
@@ -541,7 +538,9 @@ class ProblemParser {
     const toml::table* t = SectionTable("objective");
     if (!t) return;
     const Section s(reader_, "[objective] ", *t);
-    const std::vector<std::string>& metrics = Metrics::Names();
+    std::vector<std::string> metrics;  // the SPEC 6 metrics an objective may weigh
+    for (const MetricInfo& m : kMetrics)
+      if (m.spec6) metrics.emplace_back(m.name);
     std::vector<std::string> allowed = metrics;
     for (const char* k : {"aggregate", "normalize", "u_max_limit", "tv_limit"})
       allowed.emplace_back(k);
@@ -551,13 +550,15 @@ class ProblemParser {
     // Weights in SPEC 6 order. A zero weight is left out rather than kept: a diverged rollout's
     // metrics are +inf, and 0 * inf would turn its cost into NaN instead of +inf.
     bool any_weight = false;
-    std::vector<std::pair<std::string, double>> weights;
-    for (const auto& m : metrics) {
-      const auto w = s.Number(m);
+    std::vector<std::pair<MetricId, double>> weights;
+    for (const MetricInfo& m : kMetrics) {
+      if (!m.spec6) continue;
+      const std::string key(m.name);
+      const auto w = s.Number(key);
       if (!w) continue;
       any_weight = true;
-      if (*w < 0.0) s.Fail(m, "weight must be >= 0 (got " + Show(*w) + ")");
-      if (*w > 0.0) weights.emplace_back(m, *w);
+      if (*w < 0.0) s.Fail(key, "weight must be >= 0 (got " + Show(*w) + ")");
+      if (*w > 0.0) weights.emplace_back(m.id, *w);
     }
     if (any_weight) {
       if (weights.empty())
@@ -601,6 +602,7 @@ LoopSetup Problem::Setup() const {
   if (Fplus) {  // a stated F+ replaces the pseudo-inverse (check C5 reports it)
     setup.model.Fp1 = (*Fplus)[0];
     setup.model.Fp2 = (*Fplus)[1];
+    setup.model.fplus_stated = true;
   }
   setup.reference = reference;
   setup.sim = sim;

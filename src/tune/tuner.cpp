@@ -10,7 +10,7 @@
 #include "dobtc/batch.hpp"
 #include "dobtc/disturbance.hpp"
 #include "dobtc/errors.hpp"
-#include "internal/tune_context.hpp"
+#include "tune_context.hpp"
 
 namespace dobtc {
 namespace {

@@ -11,6 +11,7 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "dobtc/enums.hpp"
@@ -66,7 +67,44 @@ struct ScenarioSpec {
   int line = 0;  ///< line in the problem file, for messages
 };
 
-/// The parameter names of a family, in draw order (e.g. {"d0","d1"} for ramp).
+/// One parameter of the disturbance families: its name (problem-file key, JSON key), where a
+/// Disturbance keeps its value and where a ScenarioSpec keeps its range.
+struct DisturbanceParameter {
+  std::string_view name;
+  double Disturbance::*value;
+  Range ScenarioSpec::*range;
+};
+
+/// Every parameter, once (SPEC 2).
+inline constexpr std::array<DisturbanceParameter, 8> kDisturbanceParameters{{
+    {"d0", &Disturbance::d0, &ScenarioSpec::d0},
+    {"d1", &Disturbance::d1, &ScenarioSpec::d1},
+    {"d2", &Disturbance::d2, &ScenarioSpec::d2},
+    {"v", &Disturbance::v, &ScenarioSpec::v},
+    {"A", &Disturbance::A, &ScenarioSpec::A},
+    {"f0", &Disturbance::f0, &ScenarioSpec::f0},
+    {"f1", &Disturbance::f1, &ScenarioSpec::f1},
+    {"Tc", &Disturbance::Tc, &ScenarioSpec::Tc},
+}};
+
+/// The families (SPEC 2): which parameters each takes, in draw order (indices into
+/// kDisturbanceParameters). Adding a family: a row here, its Family enumerator and name
+/// (enums), its preset and its coefficients (disturbance.cpp).
+struct FamilyInfo {
+  Family family;
+  std::array<int, 5> parameters;  ///< indices into kDisturbanceParameters
+  int count;                      ///< how many of `parameters` are used
+};
+inline constexpr std::array<FamilyInfo, 4> kFamilyTable{{
+    {Family::kConstant, {0}, 1},
+    {Family::kRamp, {0, 1}, 2},
+    {Family::kParabolic, {0, 1, 2}, 3},
+    {Family::kChirp, {3, 4, 5, 6, 7}, 5},
+}};
+
+/// The parameters of a family, in draw order (e.g. d0, d1 for ramp).
+std::vector<DisturbanceParameter> FamilyParameters(Family family);
+/// Their names (e.g. {"d0","d1"} for ramp).
 std::vector<std::string> FamilyParameterNames(Family family);
 
 /// Expands a spec into `count` disturbances. Ranged parameters are drawn uniformly, in the

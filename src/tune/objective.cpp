@@ -13,11 +13,12 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // A baseline metric this small (e.g. an ss_err of exactly 0) is not a usable normaliser.
 constexpr double kTinyNormaliser = 1e-300;
 
-bool InSet(ConstraintSet set, const std::string& id) {
-  if (id == "D1" || id == "D2") return true;  // sampled-data criteria: always (SPEC 8)
+bool InSet(ConstraintSet set, CriterionId id) {
+  using C = CriterionId;
+  if (id == C::kD1 || id == C::kD2) return true;  // sampled-data criteria: always (SPEC 8)
   switch (set) {
-    case ConstraintSet::kPaper: return id == "C1" || id == "C2" || id == "C3" || id == "C4";
-    case ConstraintSet::kHurwitz: return id == "C1" || id == "C4";
+    case ConstraintSet::kPaper: return id == C::kC1 || id == C::kC2 || id == C::kC3 || id == C::kC4;
+    case ConstraintSet::kHurwitz: return id == C::kC1 || id == C::kC4;
     case ConstraintSet::kNone: return false;
   }
   return false;
@@ -29,7 +30,7 @@ double ScaledViolation(const Criterion& c) {
 }
 
 std::vector<double> LimitValues(const Limit& limit, const std::vector<Metrics>& base,
-                                const char* metric) {
+                                MetricId metric) {
   std::vector<double> v;
   if (limit.kind == Limit::Kind::kNone) return v;
   for (const Metrics& m : base)
@@ -43,18 +44,18 @@ ObjectiveEvaluator::ObjectiveEvaluator(const Problem& problem, int threads)
     : problem_(problem), setup_(problem.Setup()), threads_(std::max(1, threads)) {
   baseline_metrics_ = SimulateBatch(setup_, {problem.baseline}, problem.scenarios,
                                     BatchOptions{threads_, false});
-  u_max_limit_ = LimitValues(problem.objective.u_max_limit, baseline_metrics_, "u_max");
-  tv_limit_ = LimitValues(problem.objective.tv_limit, baseline_metrics_, "tv_per_s");
-  const StabilityReport r = CheckGains(problem, problem.baseline);
+  u_max_limit_ = LimitValues(problem.objective.u_max_limit, baseline_metrics_, MetricId::kUMax);
+  tv_limit_ = LimitValues(problem.objective.tv_limit, baseline_metrics_, MetricId::kTvPerS);
+  const StabilityReport r = CheckGains(setup_, problem.baseline);
   for (const Criterion& c : r.criteria)
-    if (InSet(problem.search.constraints, c.id)) names_.push_back(c.id);
+    if (InSet(problem.search.constraints, c.id)) names_.emplace_back(c.Name());
   if (!u_max_limit_.empty()) names_.push_back("u_max_limit");
   if (!tv_limit_.empty()) names_.push_back("tv_limit");
   names_.push_back("no_divergence");
   baseline_ = Score(problem.baseline, baseline_metrics_);
 }
 
-double ObjectiveEvaluator::Normaliser(const std::string& name, std::size_t s) const {
+double ObjectiveEvaluator::Normaliser(MetricId name, std::size_t s) const {
   if (problem_.objective.normalize == Normalize::kNone) return 1.0;
   const double b = baseline_metrics_[s].Get(name);
   return std::isfinite(b) && b > kTinyNormaliser ? b : 1.0;
@@ -108,13 +109,13 @@ Evaluation ObjectiveEvaluator::Score(const Gains& gains, std::vector<Metrics> me
   e.cost = diverged ? kInf : agg;
 
   bool feasible = !diverged;
-  const StabilityReport r = CheckGains(problem_, gains);
+  const StabilityReport r = CheckGains(setup_, gains);
   for (const Criterion& c : r.criteria) {
     if (!InSet(problem_.search.constraints, c.id)) continue;
     e.constraints.push_back(ScaledViolation(c));
     feasible = feasible && c.holds;
   }
-  auto limit = [&](const std::vector<double>& lim, const char* metric) {
+  auto limit = [&](const std::vector<double>& lim, MetricId metric) {
     if (lim.empty()) return;
     double worst = -kInf;
     for (std::size_t s = 0; s < S; ++s) {
@@ -124,8 +125,8 @@ Evaluation ObjectiveEvaluator::Score(const Gains& gains, std::vector<Metrics> me
     e.constraints.push_back(std::isfinite(worst) ? worst : 1e3);
     feasible = feasible && worst <= 0.0;
   };
-  limit(u_max_limit_, "u_max");
-  limit(tv_limit_, "tv_per_s");
+  limit(u_max_limit_, MetricId::kUMax);
+  limit(tv_limit_, MetricId::kTvPerS);
   e.constraints.push_back(diverged ? 1.0 : -1.0);
   e.feasible = feasible;
   e.max_violation = 0.0;

@@ -6,22 +6,27 @@
 /// prints them; `tune` uses the same functions as its constraints.
 
 #include <complex>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "dobtc/criteria.hpp"
+#include "dobtc/disturbance.hpp"
 #include "dobtc/gains.hpp"
-#include "dobtc/problem.hpp"
+#include "dobtc/simulation.hpp"
 
 namespace dobtc {
 
 struct Criterion {
-  std::string id;      ///< "C1".."C6", "D1", "D2"
+  CriterionId id = CriterionId::kC1;
   bool holds = false;  ///< margin > 0
   double value = 0;    ///< the criterion's quantity (see each function)
   double margin = 0;   ///< > 0 iff it holds
   std::string note;    ///< one line: what is checked and the paper's equation
+
+  std::string_view Name() const { return ToString(id); }  ///< "C1", ...
 };
 
 /// Routh-Hurwitz on a real polynomial a[0] s^n + a[1] s^{n-1} + ... + a[n] (a[0] > 0).
@@ -78,15 +83,20 @@ struct StabilityReport {
   std::vector<std::complex<double>> observer_roots;   ///< roots of p(s)
   double slowest_time_constant = 0;                   ///< 1 / min |Re root| [s] (inf if not Hurwitz)
   bool AllHold() const;
-  const Criterion* Find(const std::string& id) const;
+  /// The criterion, or null if absent. On a temporary report it returns a copy instead (a
+  /// pointer into the temporary would dangle: `CheckGains(...).Find(id)` then still reads).
+  const Criterion* Find(CriterionId id) const&;
+  std::optional<Criterion> Find(CriterionId id) &&;
 };
 
-/// C1-C5, D1, D2 (in that order): the criteria that need no simulation. C6 is omitted (not
-/// marked): Find("C6") is null and AllHold() covers the criteria present.
-StabilityReport CheckGains(const Problem& problem, const Gains& gains);
-/// Everything, C1..C6, D1, D2 in SPEC 7 order; C6 from simulated rollouts of every scenario of
-/// the problem (roll and pitch channels; yaw and altitude keep roll = pitch = 0 in decoupled
-/// mode, so C6 holds there without a simulation). `threads` >= 1 (SimulateBatch).
-StabilityReport CheckStability(const Problem& problem, const Gains& gains, int threads = 2);
+/// C1-C5, D1, D2 (in that order) for one channel's loop (its model, F+ and sampling): the
+/// criteria that need no simulation. C6 is omitted (not marked): Find(CriterionId::kC6) is null and
+/// AllHold() covers the criteria present.
+StabilityReport CheckGains(const LoopSetup& setup, const Gains& gains);
+/// Everything, C1..C6, D1, D2 in SPEC 7 order; C6 from simulated rollouts of every scenario
+/// (roll and pitch channels; yaw and altitude keep roll = pitch = 0 in decoupled mode, so C6
+/// holds there without a simulation). `threads` >= 1 (SimulateBatch).
+StabilityReport CheckStability(const LoopSetup& setup, const std::vector<Disturbance>& scenarios,
+                               const Gains& gains, int threads = 2);
 
 }  // namespace dobtc

@@ -1,29 +1,61 @@
-#include "dobtc/gains.hpp"
+#include "dobtc/json_io.hpp"
 
+#include <cmath>
 #include <fstream>
-#include <sstream>
-#include <stdexcept>
 #include <string>
-
-#include <nlohmann/json.hpp>
 
 #include "dobtc/errors.hpp"
 
 namespace dobtc {
 
-GainsT<double> ToKernelGains(const Gains& g) {
-  if (g.Gamma.empty() || g.Order() > kMaxObserverOrder)
-    throw std::invalid_argument("Gamma must have 1.." + std::to_string(kMaxObserverOrder + 1) +
-                                " entries (observer order q = 0.." +
-                                std::to_string(kMaxObserverOrder) + ")");
-  GainsT<double> k{};
-  k.delta1 = g.delta1;
-  k.delta2 = g.delta2;
-  k.K = g.K;
-  k.L = g.L;
-  for (int j = 0; j <= kMaxObserverOrder; ++j)
-    k.Gamma[j] = j <= g.Order() ? g.Gamma[static_cast<std::size_t>(j)] : 0.0;
-  return k;
+nlohmann::ordered_json MetricsToJson(const Metrics& m) {
+  nlohmann::ordered_json j;
+  for (const MetricInfo& info : kMetrics) {
+    const double v = m.Get(info.id);
+    const std::string n(info.name);
+    if (info.spec6 ? std::isfinite(v) : !m.diverged)
+      j[n] = v;
+    else
+      j[n] = nullptr;  // JSON has no inf; a diverged rollout's cost is +inf (SPEC 6)
+  }
+  j["diverged"] = m.diverged;
+  if (m.diverged) j["diverged_at"] = m.diverged_at;
+  return j;
+}
+
+nlohmann::ordered_json DisturbanceToJson(const Disturbance& d) {
+  nlohmann::ordered_json j;
+  for (const DisturbanceParameter& p : FamilyParameters(d.family))
+    j[std::string(p.name)] = d.*p.value;
+  return j;
+}
+
+nlohmann::ordered_json GainsToOrderedJson(const Gains& g) {
+  nlohmann::ordered_json j;
+  j["delta1"] = g.delta1;
+  j["delta2"] = g.delta2;
+  j["K"] = g.K;
+  j["L"] = g.L;
+  j["Gamma"] = g.Gamma;
+  return j;
+}
+
+nlohmann::ordered_json JsonNumber(double x) {
+  return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr);
+}
+
+nlohmann::ordered_json CriteriaToJson(const std::vector<Criterion>& criteria) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
+  for (const Criterion& k : criteria) {
+    nlohmann::ordered_json e;
+    e["id"] = std::string(k.Name());
+    e["holds"] = k.holds;
+    e["value"] = JsonNumber(k.value);
+    e["margin"] = JsonNumber(k.margin);
+    e["note"] = k.note;
+    out.push_back(e);
+  }
+  return out;
 }
 
 Gains GainsFromJson(const nlohmann::json& j, const std::string& where) {

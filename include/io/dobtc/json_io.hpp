@@ -2,7 +2,10 @@
 /// \file json_io.hpp
 /// The JSON forms the tool prints (SPEC 9): metrics of a rollout (a diverged rollout has null
 /// metrics, "diverged": true and "diverged_at"), disturbance parameters, gains. Keys keep the
-/// order of SPEC 6.
+/// order of SPEC 6. And the readers of the gains form (`--gains`).
+
+#include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -20,5 +23,11 @@ nlohmann::ordered_json GainsToOrderedJson(const Gains& g);
 nlohmann::ordered_json JsonNumber(double x);
 /// [{"id", "holds", "value", "margin", "note"}, ...] (SPEC 9, `check --json`).
 nlohmann::ordered_json CriteriaToJson(const std::vector<Criterion>& criteria);
+
+/// Parses {"delta1", "delta2", "K", "L", "Gamma"}; `where` names the source in messages.
+/// Throws dobtc::InputError on a missing or mistyped key or an unknown key.
+Gains GainsFromJson(const nlohmann::json& j, const std::string& where);
+/// Reads a gains JSON file (throws InputError naming the file).
+Gains LoadGainsFile(const std::string& path);
 
 }  // namespace dobtc

@@ -12,7 +12,7 @@
 
 #include "dobtc/closed_loop.hpp"
 #include "dobtc/jet_ops.hpp"
-#include "internal/tune_context.hpp"
+#include "tune_context.hpp"
 
 namespace dobtc {
 
@@ -157,9 +157,9 @@ bool RunCeresStage(TuneContext& ctx, const Gains& start, long max_evals, Trace& 
 
   // Objective weights: tracking (ISE, IAE, ITAE, ss_err) and estimation (est_rms).
   double w_track = 0, w_est = 0;
-  for (const auto& [name, w] : p.objective.weights) {
-    if (name == "est_rms") w_est += w;
-    if (name == "ISE" || name == "IAE" || name == "ITAE" || name == "ss_err") w_track += w;
+  for (const auto& [metric, w] : p.objective.weights) {
+    if (metric == MetricId::kEstRms) w_est += w;
+    if (InfoOf(metric).tracking) w_track += w;
   }
   if (w_track + w_est <= 0) {
     *message = "skipped (the objective has no tracking or estimation term)";
@@ -174,8 +174,8 @@ bool RunCeresStage(TuneContext& ctx, const Gains& start, long max_evals, Trace& 
   ceres::Problem problem;
   for (std::size_t s = 0; s < p.scenarios.size(); ++s) {
     // Normalise by the baseline's ITAE and est_rms^2 so the two terms weigh as in the objective.
-    const double n_track = ev.Normaliser("ITAE", s);
-    const double n_est = ev.Normaliser("est_rms", s);
+    const double n_track = ev.Normaliser(MetricId::kITAE, s);
+    const double n_est = ev.Normaliser(MetricId::kEstRms, s);
     auto* f = new RolloutResiduals{&setup, CoefficientsOf(p.scenarios[s]), q, rp, stride,
                                    w_track * static_cast<double>(stride) / n_track,
                                    w_est * static_cast<double>(stride) / (setup.sim.T * n_est * n_est),

@@ -14,6 +14,7 @@
 
 #include "dobtc/disturbance.hpp"
 #include "dobtc/gains.hpp"
+#include "dobtc/metrics.hpp"
 #include "dobtc/model.hpp"
 #include "dobtc/reference.hpp"
 #include "dobtc/simulation.hpp"
@@ -46,7 +47,7 @@ struct Limit {
 
 /// `[objective]`: weighted sum of SPEC 6 metrics per rollout, aggregated over the scenarios.
 struct Objective {
-  std::vector<std::pair<std::string, double>> weights{{"ITAE", 1.0}, {"est_rms", 1.0}};
+  std::vector<std::pair<MetricId, double>> weights{{MetricId::kITAE, 1.0}, {MetricId::kEstRms, 1.0}};
   Aggregate aggregate = Aggregate::kMean;
   Normalize normalize = Normalize::kNone;
   Limit u_max_limit;

@@ -49,6 +49,7 @@ struct ChannelModel {
   double F21 = 6.0;  ///< disturbance input into xb'
   double Fp1 = 0.0;  ///< F+ first entry (pseudo-inverse unless overridden)
   double Fp2 = 0.0;  ///< F+ second entry
+  bool fplus_stated = false;  ///< F+ given by the user (`[channel] Fplus`), not computed
 };
 
 /// The decoupled channel model of `params` for `channel` with disturbance vector `F`.

@@ -63,7 +63,7 @@ class ObjectiveEvaluator : public PointEvaluator {
   const Problem& GetProblem() const { return problem_; }
   int Threads() const { return threads_; }
   /// The normaliser n_m(s) of metric `name` in scenario s (1 unless normalize = baseline).
-  double Normaliser(const std::string& name, std::size_t scenario) const;
+  double Normaliser(MetricId metric, std::size_t scenario) const;
 
  private:
   const Problem& problem_;
