@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "dobtc/batch.hpp"
 
@@ -67,20 +68,31 @@ double ObjectiveEvaluator::ScenarioCost(const Metrics& m, std::size_t s) const {
   return c;
 }
 
-Evaluation ObjectiveEvaluator::Evaluate(const Gains& gains) const {
+namespace {
+const Gains& OnlyChannel(const Design& d) {
+  if (d.size() != 1) throw std::invalid_argument("a channel problem's design has one entry");
+  return d.front();
+}
+}  // namespace
+
+Evaluation ObjectiveEvaluator::Evaluate(const Design& design) const {
+  const Gains& gains = OnlyChannel(design);
   std::vector<Metrics> m = SimulateBatch(setup_, {gains}, problem_.scenarios,
                                          BatchOptions{threads_, false});
   return Score(gains, std::move(m));
 }
 
-std::vector<Evaluation> PointEvaluator::EvaluateMany(const std::vector<Gains>& gains) const {
+std::vector<Evaluation> PointEvaluator::EvaluateMany(const std::vector<Design>& designs) const {
   std::vector<Evaluation> out;
-  out.reserve(gains.size());
-  for (const Gains& g : gains) out.push_back(Evaluate(g));
+  out.reserve(designs.size());
+  for (const Design& d : designs) out.push_back(Evaluate(d));
   return out;
 }
 
-std::vector<Evaluation> ObjectiveEvaluator::EvaluateMany(const std::vector<Gains>& gains) const {
+std::vector<Evaluation> ObjectiveEvaluator::EvaluateMany(const std::vector<Design>& designs) const {
+  std::vector<Gains> gains;
+  gains.reserve(designs.size());
+  for (const Design& d : designs) gains.push_back(OnlyChannel(d));
   const std::vector<Metrics> m = SimulateBatch(setup_, gains, problem_.scenarios,
                                                BatchOptions{threads_, false});
   const std::size_t S = problem_.scenarios.size();
@@ -94,7 +106,7 @@ std::vector<Evaluation> ObjectiveEvaluator::EvaluateMany(const std::vector<Gains
 
 Evaluation ObjectiveEvaluator::Score(const Gains& gains, std::vector<Metrics> metrics) const {
   Evaluation e;
-  e.gains = gains;
+  e.design = {gains};
   e.metrics = std::move(metrics);
   const std::size_t S = e.metrics.size();
   bool diverged = false;

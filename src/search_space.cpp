@@ -10,11 +10,26 @@ namespace {
 constexpr double kLogSpanRatio = 100.0;  // two decades or more: search in log space
 }
 
-SearchSpace01::SearchSpace01(const SearchSpace& s, const Gains& baseline) : baseline_(baseline) {
-  auto add = [this](const char* name, int index, const std::optional<Box>& box) {
+SearchSpace01::SearchSpace01(const SearchSpace& s, const Gains& baseline) {
+  baseline_.push_back(baseline);
+  AddChannel("", 0, s, baseline);
+}
+
+SearchSpace01::SearchSpace01(const std::vector<ChannelSearch>& channels) {
+  for (std::size_t c = 0; c < channels.size(); ++c) {
+    baseline_.push_back(channels[c].baseline);
+    AddChannel(channels.size() > 1 ? channels[c].name + "." : "", static_cast<int>(c),
+               channels[c].search, channels[c].baseline);
+  }
+}
+
+void SearchSpace01::AddChannel(const std::string& prefix, int channel, const SearchSpace& s,
+                               const Gains& baseline) {
+  auto add = [&](const std::string& name, int index, const std::optional<Box>& box) {
     if (!box) return;
     SearchParameter p;
-    p.name = name;
+    p.name = prefix + name;
+    p.channel = channel;
     p.index = index;
     p.lo = box->lo;
     p.hi = box->hi;
@@ -25,10 +40,8 @@ SearchSpace01::SearchSpace01(const SearchSpace& s, const Gains& baseline) : base
   add("delta2", 1, s.delta2);
   add("K", 2, s.K);
   add("L", 3, s.L);
-  for (std::size_t j = 0; j < s.Gamma.size() && static_cast<int>(j) <= baseline.Order(); ++j) {
-    const std::string name = "Gamma" + std::to_string(j);
-    add(name.c_str(), 4 + static_cast<int>(j), s.Gamma[j]);
-  }
+  for (std::size_t j = 0; j < s.Gamma.size() && static_cast<int>(j) <= baseline.Order(); ++j)
+    add("Gamma" + std::to_string(j), 4 + static_cast<int>(j), s.Gamma[j]);
 }
 
 double SearchSpace01::Get(const Gains& g, int index) {
@@ -51,32 +64,34 @@ void SearchSpace01::Set(Gains& g, int index, double v) {
   }
 }
 
-Gains SearchSpace01::ToGains(const std::vector<double>& u) const {
+Design SearchSpace01::ToDesign(const std::vector<double>& u) const {
   if (u.size() != params_.size()) throw std::invalid_argument("search point has wrong size");
-  Gains g = baseline_;
+  Design d = baseline_;
   for (std::size_t i = 0; i < params_.size(); ++i) {
     const SearchParameter& p = params_[i];
     const double t = std::clamp(u[i], 0.0, 1.0);
     const double x = p.log ? p.lo * std::pow(p.hi / p.lo, t) : p.lo + t * (p.hi - p.lo);
-    Set(g, p.index, std::clamp(x, p.lo, p.hi));
+    Set(d[static_cast<std::size_t>(p.channel)], p.index, std::clamp(x, p.lo, p.hi));
   }
-  return g;
+  return d;
 }
 
-std::vector<double> SearchSpace01::ToUnit(const Gains& g) const {
+std::vector<double> SearchSpace01::ToUnit(const Design& d) const {
+  if (d.size() != baseline_.size()) throw std::invalid_argument("design has wrong channel count");
   std::vector<double> u(params_.size());
   for (std::size_t i = 0; i < params_.size(); ++i) {
     const SearchParameter& p = params_[i];
-    const double x = std::clamp(Get(g, p.index), p.lo, p.hi);
+    const double x = std::clamp(Get(d[static_cast<std::size_t>(p.channel)], p.index), p.lo, p.hi);
     u[i] = p.log ? std::log(x / p.lo) / std::log(p.hi / p.lo) : (x - p.lo) / (p.hi - p.lo);
     u[i] = std::clamp(u[i], 0.0, 1.0);
   }
   return u;
 }
 
-bool SearchSpace01::Contains(const Gains& g) const {
+bool SearchSpace01::Contains(const Design& d) const {
+  if (d.size() != baseline_.size()) return false;
   for (const SearchParameter& p : params_) {
-    const double x = Get(g, p.index);
+    const double x = Get(d[static_cast<std::size_t>(p.channel)], p.index);
     if (!(x >= p.lo && x <= p.hi)) return false;
   }
   return true;

@@ -47,7 +47,7 @@ std::vector<std::vector<double>> DistinctStarts(const internal::TuneContext& ctx
                    [](const HistoryRow* a, const HistoryRow* b) { return a->cost < b->cost; });
   std::vector<std::vector<double>> starts;
   for (const HistoryRow* r : rows) {
-    const std::vector<double> u = ctx.Space().ToUnit(r->gains);
+    const std::vector<double> u = ctx.Space().ToUnit(r->design);
     bool far = true;
     for (const auto& s : starts) {
       double d = 0;
@@ -57,7 +57,7 @@ std::vector<std::vector<double>> DistinctStarts(const internal::TuneContext& ctx
     if (far) starts.push_back(u);
     if (static_cast<int>(starts.size()) >= count) break;
   }
-  if (starts.empty()) starts.push_back(ctx.Space().ToUnit(ctx.Incumbent().gains));
+  if (starts.empty()) starts.push_back(ctx.Space().ToUnit(ctx.Incumbent().design));
   return starts;
 }
 
@@ -100,9 +100,10 @@ void TuneContext::Count(long n, const Evaluation& e) {
 
 std::vector<Evaluation> TuneContext::EvaluateMany(const std::vector<std::vector<double>>& us,
                                                   Trace& trace) {
-  std::vector<Gains> gains;
-  for (const auto& u : us) gains.push_back(space_.ToGains(u));
-  std::vector<Evaluation> out = evaluator_.EvaluateMany(gains);
+  std::vector<Design> designs;
+  designs.reserve(us.size());
+  for (const auto& u : us) designs.push_back(space_.ToDesign(u));
+  std::vector<Evaluation> out = evaluator_.EvaluateMany(designs);
   for (const Evaluation& e : out) {
     Count(1, e);
     trace.Add(e, Elapsed());
@@ -122,7 +123,7 @@ void TuneContext::Merge(const Trace& trace) {
     r.feasible = e.feasible;
     r.max_violation = e.max_violation;
     r.best_feasible = incumbent_.feasible ? incumbent_.cost : kInf;
-    r.gains = e.gains;
+    r.design = e.design;
     history_.push_back(std::move(r));
   }
 }
@@ -151,7 +152,18 @@ TuneSummary Tune(const Problem& problem, const TuneOptions& options) {
     throw InputError(problem.path, 0, "[search]",
                      "nothing to search: give at least one gain a [lo, hi] box");
   const ObjectiveEvaluator evaluator(problem, options.threads);
-  internal::TuneContext ctx(evaluator, space, options, &evaluator);
+  return TuneDesign(evaluator, space, options, &evaluator);
+}
+
+TuneSummary TuneDesign(const PointEvaluator& evaluator, const SearchSpace01& space,
+                       const TuneOptions& options, const ObjectiveEvaluator* channel) {
+  if (options.budget < 1) throw InputError("--budget", 0, "", "must be >= 1");
+  if (space.Dimension() == 0)
+    throw InputError("", 0, "[search]", "nothing to search: give at least one gain a [lo, hi] box");
+  for (const Design& d : options.warm_start)
+    if (d.size() != static_cast<std::size_t>(space.Channels()))
+      throw std::invalid_argument("warm-start design has the wrong number of channels");
+  internal::TuneContext ctx(evaluator, space, options, channel);
   TuneSummary out;
   out.algorithm = std::string(ToString(options.algorithm));
   out.seed = options.seed;
@@ -160,11 +172,24 @@ TuneSummary Tune(const Problem& problem, const TuneOptions& options) {
     internal::Trace t("baseline");
     t.Add(evaluator.Baseline());
     ctx.Merge(t);
-    if (!space.Contains(problem.baseline)) ctx.DropIncumbent();
+    if (!space.Contains(space.Baseline())) ctx.DropIncumbent();
   }
-  const std::vector<double> u0 = space.ToUnit(problem.baseline);
   const long budget = options.budget - 1;  // the baseline was one evaluation
-  const bool smooth = problem.sim.switch_function != SwitchFunction::kSgn;
+  const bool smooth =
+      channel && channel->GetProblem().sim.switch_function != SwitchFunction::kSgn;
+  std::vector<double> u0 = space.ToUnit(space.Baseline());
+  if (!options.warm_start.empty() && budget > 0) {
+    std::vector<std::vector<double>> us;
+    for (const Design& d : options.warm_start) us.push_back(space.ToUnit(d));
+    if (static_cast<long>(us.size()) > budget) us.resize(static_cast<std::size_t>(budget));
+    internal::Trace t("warm-start");
+    ctx.SetStage("warm-start");
+    ctx.EvaluateMany(us, t);
+    ctx.Merge(t);
+    out.stages.push_back("warm-start: " + std::to_string(t.points.size()) + " evaluations");
+    if (t.has_best) u0 = space.ToUnit(t.best.design);
+  }
+  const long remaining_budget = budget - ctx.Used();
 
   auto run_nlopt = [&](Algorithm a, const std::vector<double>& start, long evals,
                        std::uint64_t seed, const std::string& stage) {
@@ -203,32 +228,33 @@ TuneSummary Tune(const Problem& problem, const TuneOptions& options) {
 
   switch (options.algorithm) {
     case Algorithm::kPipeline: {
-      run_nlopt(Algorithm::kIsres, u0, budget / 2, options.seed, "isres");
+      run_nlopt(Algorithm::kIsres, u0, remaining_budget / 2, options.seed, "isres");
       const long local = smooth ? (ctx.Remaining() * 4) / 5 : ctx.Remaining();
       if (!ctx.Interrupted()) {
         ctx.SetStage("cobyla");
         multistart(local);
       }
       if (smooth && !ctx.Interrupted() && ctx.Remaining() > 0)
-        run_ceres(ctx.Incumbent().gains, ctx.Remaining());
+        run_ceres(ctx.Incumbent().design.front(), ctx.Remaining());
       break;
     }
     case Algorithm::kIsres:
     case Algorithm::kAuglagIsres:
     case Algorithm::kCobyla:
     case Algorithm::kAuglagBobyqa:
-      run_nlopt(options.algorithm, u0, budget, options.seed, std::string(ToString(options.algorithm)));
+      run_nlopt(options.algorithm, u0, remaining_budget, options.seed,
+                std::string(ToString(options.algorithm)));
       break;
     case Algorithm::kCeres:
       if (!smooth)
-        throw InputError(problem.path, 0, "[simulation] switch",
+        throw InputError(channel ? channel->GetProblem().path : "", 0, "[simulation] switch",
                          "the ceres algorithm needs smooth switching (sat or tanh), not sgn");
-      run_ceres(problem.baseline, budget);
+      run_ceres(space.Baseline().front(), remaining_budget);
       break;
     case Algorithm::kRandom: {
       internal::Trace t("random");
       ctx.SetStage("random");
-      internal::RunRandomStage(ctx, budget, options.seed, t);
+      internal::RunRandomStage(ctx, remaining_budget, options.seed, t);
       ctx.Merge(t);
       out.stages.push_back("random: " + std::to_string(t.points.size()) + " evaluations");
       break;

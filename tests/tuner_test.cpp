@@ -25,11 +25,12 @@ namespace {
 class Paraboloid : public PointEvaluator {
  public:
   explicit Paraboloid(const Gains& baseline, double limit = 4.0) : limit_(limit) {
-    baseline_ = Evaluate(baseline);
+    baseline_ = Evaluate({baseline});
   }
-  Evaluation Evaluate(const Gains& g) const override {
+  Evaluation Evaluate(const Design& d) const override {
+    const Gains& g = d.front();
     Evaluation e;
-    e.gains = g;
+    e.design = d;
     e.cost = (g.delta1 - 3) * (g.delta1 - 3) + (g.L - 2) * (g.L - 2);
     e.constraints = {g.delta1 + g.L - limit_};
     e.feasible = e.constraints[0] <= 0;
@@ -82,8 +83,8 @@ TEST_P(Drivers, FindTheConstrainedOptimumOfAParaboloid) {
   const AnalyticCase c = GetParam();
   const Evaluation best = RunStage(c.algorithm, Start(0.5, 0.5), c.budget);
   ASSERT_TRUE(best.feasible) << ToString(c.algorithm);
-  EXPECT_NEAR(best.gains.delta1, 2.5, c.tolerance) << ToString(c.algorithm);
-  EXPECT_NEAR(best.gains.L, 1.5, c.tolerance) << ToString(c.algorithm);
+  EXPECT_NEAR(best.design.front().delta1, 2.5, c.tolerance) << ToString(c.algorithm);
+  EXPECT_NEAR(best.design.front().L, 1.5, c.tolerance) << ToString(c.algorithm);
   EXPECT_NEAR(best.cost, 0.5, 4 * c.tolerance) << ToString(c.algorithm);
 }
 
@@ -100,8 +101,8 @@ INSTANTIATE_TEST_SUITE_P(
 TEST(Drivers, ReachTheOptimumFromAnInfeasibleStart) {
   const Evaluation best = RunStage(Algorithm::kCobyla, Start(5, 5), 500);
   ASSERT_TRUE(best.feasible);
-  EXPECT_NEAR(best.gains.delta1, 2.5, 1e-3);
-  EXPECT_NEAR(best.gains.L, 1.5, 1e-3);
+  EXPECT_NEAR(best.design.front().delta1, 2.5, 1e-3);
+  EXPECT_NEAR(best.design.front().L, 1.5, 1e-3);
 }
 
 TEST(Drivers, ReportNoFeasiblePointInAnInfeasibleBox) {
@@ -129,6 +130,32 @@ TEST(SearchSpace01, MapsDecadeBoxesInLogSpaceAndRoundTrips) {
   EXPECT_NEAR(u[0], 0.5, 1e-12);
   EXPECT_NEAR(u[1], 0.5, 1e-12);
   EXPECT_EQ(mid.L, base.L);  // not searched: the baseline
+}
+
+TEST(SearchSpace01, ConcatenatesTheChannelsOfADesign) {
+  // Two channels: roll searches K (log, 0.1 .. 1e4) and L; pitch searches delta1 only.
+  SearchSpace roll, pitch;
+  roll.K = Box{0.1, 1e4};
+  roll.L = Box{1.0, 3.0};
+  pitch.delta1 = Box{2.0, 4.0};
+  const SearchSpace01 space({{"roll", roll, Start(1, 1)}, {"pitch", pitch, Start(5, 7)}});
+  ASSERT_EQ(space.Dimension(), 3);
+  ASSERT_EQ(space.Channels(), 2);
+  EXPECT_EQ(space.Parameters()[0].name, "roll.K");
+  EXPECT_EQ(space.Parameters()[2].name, "pitch.delta1");
+  EXPECT_EQ(space.Parameters()[2].channel, 1);
+  const Design d = space.ToDesign({0.5, 0.25, 0.75});
+  ASSERT_EQ(d.size(), 2u);
+  EXPECT_NEAR(d[0].K, 10.0 * std::sqrt(10.0), 1e-12);
+  EXPECT_NEAR(d[0].L, 1.5, 1e-15);
+  EXPECT_NEAR(d[1].delta1, 3.5, 1e-15);
+  EXPECT_EQ(d[1].L, 7.0);  // not searched: that channel's baseline
+  EXPECT_EQ(d[0].delta1, 1.0);
+  const std::vector<double> u = space.ToUnit(d);
+  EXPECT_NEAR(u[0], 0.5, 1e-12);
+  EXPECT_NEAR(u[2], 0.75, 1e-12);
+  EXPECT_TRUE(space.Contains(d));
+  EXPECT_FALSE(space.Contains(Design{d[0]}));  // wrong channel count
 }
 
 TEST(AutoDiff, GradientThroughARolloutMatchesCentralDifferences) {
@@ -199,13 +226,13 @@ TEST(Tune, GivesIdenticalGainsForOneAndTwoThreads) {
   const TuneSummary a = Tune(p, o);
   o.threads = 2;
   const TuneSummary b = Tune(p, o);
-  EXPECT_EQ(a.best.gains, b.best.gains);
+  EXPECT_EQ(a.best.design, b.best.design);
   EXPECT_EQ(a.best.cost, b.best.cost);
   EXPECT_EQ(a.evaluations, b.evaluations);
   ASSERT_EQ(a.history.size(), b.history.size());
   for (std::size_t i = 0; i < a.history.size(); ++i) EXPECT_EQ(a.history[i].cost, b.history[i].cost) << i;
   o.seed = 4;
-  EXPECT_FALSE(Tune(p, o).history[10].gains == a.history[10].gains);  // the seed matters
+  EXPECT_FALSE(Tune(p, o).history[10].design == a.history[10].design);  // the seed matters
 }
 
 TEST(Tune, NeverReportsAViolatedCriterionAsMet) {
@@ -215,13 +242,13 @@ TEST(Tune, NeverReportsAViolatedCriterionAsMet) {
   const TuneSummary s = Tune(p, o);
   ASSERT_TRUE(s.found_feasible);
   EXPECT_LT(s.best.cost, s.baseline.cost);
-  const StabilityReport r = CheckStability(p, s.best.gains);
+  const StabilityReport r = CheckStability(p, s.best.design.front());
   for (const char* id : {"C1", "C2", "C3", "C4", "D1", "D2"}) {
     ASSERT_NE(r.Find(id), nullptr) << id;
     EXPECT_TRUE(r.Find(id)->holds) << id << " margin " << r.Find(id)->margin;
   }
   // The hard limits: no more actuator or chattering than the baseline, scenario by scenario.
-  const Evaluation check = ObjectiveEvaluator(p, 2).Evaluate(s.best.gains);
+  const Evaluation check = ObjectiveEvaluator(p, 2).Evaluate(s.best.design);
   for (std::size_t i = 0; i < check.metrics.size(); ++i) {
     EXPECT_LE(check.metrics[i].u_max, s.baseline.metrics[i].u_max);
     EXPECT_LE(check.metrics[i].tv_per_s, s.baseline.metrics[i].tv_per_s);

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "dobtc/design.hpp"
 #include "dobtc/gains.hpp"
 #include "dobtc/metrics.hpp"
 #include "dobtc/problem.hpp"
@@ -23,24 +24,38 @@
 namespace dobtc {
 
 struct Evaluation {
-  Gains gains;
+  Design design;                    ///< the point (one Gains per channel)
   double cost = 0;                  ///< +inf if any rollout diverged
   bool feasible = false;            ///< every criterion holds and every limit is met
   std::vector<double> constraints;  ///< c_i <= 0 when satisfied; ConstraintNames() order
   double max_violation = 0;         ///< max(0, max_i c_i)
-  std::vector<Metrics> metrics;     ///< per scenario
+  /// Per scenario (a channel problem); an evaluator of several channels documents its own
+  /// layout (the search stages never read it).
+  std::vector<Metrics> metrics;
 };
 
-/// What a search stage needs of an objective: scores of points and the constraint names.
-/// ObjectiveEvaluator is the real one; tests plug in analytic problems.
+/// What a search stage needs of an objective: scores of designs and the constraint names.
+/// ObjectiveEvaluator is the real one for a channel problem; a vehicle evaluator, the
+/// `--resume` replay and analytic test problems plug in the same way.
+///
+/// Contract: Evaluate and EvaluateMany are pure functions of their arguments (the same design
+/// gives the same Evaluation, whatever else is in the batch); EvaluateMany(ds)[i] equals
+/// Evaluate(ds[i]). The tuner calls them from one thread at a time, in an order that depends
+/// only on the seed and the budget (not on threads or timing, unless a time limit or Ctrl-C
+/// cuts the run), so a wrapper may record and replay them in order.
 class PointEvaluator {
  public:
   virtual ~PointEvaluator() = default;
-  virtual Evaluation Evaluate(const Gains& gains) const = 0;
-  /// Several points; the default evaluates them one by one.
-  virtual std::vector<Evaluation> EvaluateMany(const std::vector<Gains>& gains) const;
+  virtual Evaluation Evaluate(const Design& design) const = 0;
+  /// Several designs, result[i] for designs[i]; the default evaluates them one by one.
+  virtual std::vector<Evaluation> EvaluateMany(const std::vector<Design>& designs) const;
+  /// c_i <= 0 names, the order of Evaluation::constraints (e.g. "roll.C3" for a vehicle).
   virtual const std::vector<std::string>& ConstraintNames() const = 0;
+  /// The baseline design's evaluation (not counted against the budget).
   virtual const Evaluation& Baseline() const = 0;
+  /// Rollouts one evaluation costs (batch lanes it fills: scenarios for a channel problem).
+  /// The tuner sizes its batches from it; it must not depend on the thread count.
+  virtual int LanesPerEvaluation() const { return 1; }
 };
 
 class ObjectiveEvaluator : public PointEvaluator {
@@ -48,10 +63,11 @@ class ObjectiveEvaluator : public PointEvaluator {
   /// Simulates the baseline gains once (for normalisation and "baseline" limits).
   ObjectiveEvaluator(const Problem& problem, int threads);
 
-  /// Simulates every scenario with `gains` (in parallel over `threads`) and scores it.
-  Evaluation Evaluate(const Gains& gains) const override;
+  /// Simulates every scenario with the design's one entry (in parallel over `threads`) and
+  /// scores it. Throws std::invalid_argument unless design.size() == 1.
+  Evaluation Evaluate(const Design& design) const override;
   /// All points' rollouts in one batch-kernel call (packs of 8 rollouts, both cores).
-  std::vector<Evaluation> EvaluateMany(const std::vector<Gains>& gains) const override;
+  std::vector<Evaluation> EvaluateMany(const std::vector<Design>& designs) const override;
   /// Scores precomputed rollouts (metrics per scenario) of `gains`.
   Evaluation Score(const Gains& gains, std::vector<Metrics> metrics) const;
 
@@ -60,6 +76,7 @@ class ObjectiveEvaluator : public PointEvaluator {
 
   const std::vector<std::string>& ConstraintNames() const override { return names_; }
   const Evaluation& Baseline() const override { return baseline_; }
+  int LanesPerEvaluation() const override { return static_cast<int>(problem_.scenarios.size()); }
   const Problem& GetProblem() const { return problem_; }
   int Threads() const { return threads_; }
   /// The normaliser n_m(s) of metric `name` in scenario s (1 unless normalize = baseline).

@@ -15,8 +15,10 @@
 #include <string>
 #include <vector>
 
+#include "dobtc/design.hpp"
 #include "dobtc/objective.hpp"
 #include "dobtc/problem.hpp"
+#include "dobtc/search_space.hpp"
 
 namespace dobtc {
 
@@ -50,6 +52,10 @@ struct TuneOptions {
   int threads = 2;
   std::function<void(const TuneProgress&)> progress;  ///< called now and then (any thread)
   const std::atomic<bool>* stop = nullptr;            ///< set to stop early (Ctrl-C)
+  /// Designs evaluated first (after the baseline, in one batch, counted against the budget):
+  /// the global stage may start from the best of them and they are candidates for the local
+  /// stage's starts like every other point of the history. Each must have the space's channels.
+  std::vector<Design> warm_start;
 };
 
 /// One evaluated point, for history.csv.
@@ -61,7 +67,7 @@ struct HistoryRow {
   bool feasible = false;
   double max_violation = 0;
   double best_feasible = 0;  ///< best feasible cost up to and including this row
-  Gains gains;
+  Design design;
 };
 
 struct TuneSummary {
@@ -78,7 +84,16 @@ struct TuneSummary {
   std::vector<HistoryRow> history;
 };
 
-/// Runs the search. Throws InputError if the problem has nothing to search.
+/// Runs the search of a channel problem (its [search] boxes, its objective). Throws
+/// InputError if the problem has nothing to search.
 TuneSummary Tune(const Problem& problem, const TuneOptions& options);
+
+/// Runs the search over any design space: `evaluator` scores the designs of `space` (a
+/// vehicle's, a replay of recorded evaluations, ...). `channel` is the simulation-backed
+/// evaluator of a channel problem with smooth switching, which the Ceres stage needs; without
+/// it the pipeline skips Ceres and the ceres algorithm throws InputError. Throws InputError if
+/// the space has no dimension; std::invalid_argument if a warm-start design has the wrong size.
+TuneSummary TuneDesign(const PointEvaluator& evaluator, const SearchSpace01& space,
+                       const TuneOptions& options, const ObjectiveEvaluator* channel = nullptr);
 
 }  // namespace dobtc

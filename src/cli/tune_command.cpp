@@ -41,11 +41,11 @@ struct TuneArgs {
 
 nlohmann::ordered_json PointJson(const Problem& p, const Evaluation& e, int threads) {
   nlohmann::ordered_json j;
-  j["gains"] = GainsToOrderedJson(e.gains);
+  j["gains"] = GainsToOrderedJson(e.design.front());
   j["cost"] = JsonNumber(e.cost);
   j["feasible"] = e.feasible;
   j["max_violation"] = e.max_violation;
-  const StabilityReport r = CheckStability(p, e.gains, threads);
+  const StabilityReport r = CheckStability(p, e.design.front(), threads);
   j["criteria"] = CriteriaToJson(r.criteria);
   j["scenarios"] = nlohmann::ordered_json::array();
   for (std::size_t s = 0; s < e.metrics.size(); ++s)
@@ -60,16 +60,17 @@ std::string HistoryCsv(const TuneSummary& s) {
                     "delta1,delta2,K,L,Gamma\n";
   char buf[640];
   for (const HistoryRow& r : s.history) {
+    const Gains& gains = r.design.front();  // a channel problem: one channel
     std::string gamma;
-    for (double g : r.gains.Gamma) {
+    for (double g : gains.Gamma) {
       char b[32];
       std::snprintf(b, sizeof b, "%s%.10g", gamma.empty() ? "" : " ", g);
       gamma += b;
     }
     std::snprintf(buf, sizeof buf, "%ld,%.3f,%s,%.10g,%d,%.6g,%.10g,%.10g,%.10g,%.10g,%.10g,%s\n",
                   r.evaluation, r.elapsed, r.stage.c_str(), r.cost, r.feasible ? 1 : 0,
-                  r.max_violation, r.best_feasible, r.gains.delta1, r.gains.delta2, r.gains.K,
-                  r.gains.L, gamma.c_str());
+                  r.max_violation, r.best_feasible, gains.delta1, gains.delta2, gains.K, gains.L,
+                  gamma.c_str());
     out += buf;
   }
   return out;
@@ -138,7 +139,7 @@ int RunTune(const TuneArgs& a) {
   WriteOutput(out_dir + "/history.csv", HistoryCsv(s));
   if (s.found_feasible) {
     // Exactly the --gains format; an interrupted run is marked in summary.json.
-    WriteOutput(out_dir + "/gains.json", GainsToOrderedJson(s.best.gains).dump(2) + "\n");
+    WriteOutput(out_dir + "/gains.json", GainsToOrderedJson(s.best.design.front()).dump(2) + "\n");
   }
 
   std::printf("%s: %s, %ld evaluations in %.1f s (%s)\n", problem.name.c_str(),
@@ -151,10 +152,10 @@ int RunTune(const TuneArgs& a) {
                 s.best.max_violation, out_dir.c_str());
     return 1;
   }
+  const Gains& best = s.best.design.front();
   std::printf("  tuned cost    %.6g (ratio %.4f)  delta1 %.6g delta2 %.6g K %.6g L %.6g Gamma",
-              s.best.cost, ratio, s.best.gains.delta1, s.best.gains.delta2, s.best.gains.K,
-              s.best.gains.L);
-  for (double g : s.best.gains.Gamma) std::printf(" %.6g", g);
+              s.best.cost, ratio, best.delta1, best.delta2, best.K, best.L);
+  for (double g : best.Gamma) std::printf(" %.6g", g);
   std::printf("\n  wrote %s/{gains.json,summary.json,history.csv}%s\n", out_dir.c_str(),
               s.interrupted ? " (interrupted: best point so far)" : "");
   return 0;

@@ -76,7 +76,7 @@ class TuneContext {
 
   /// Evaluates unit point u (counts one evaluation) and appends it to `trace`.
   Evaluation Evaluate(const std::vector<double>& u, Trace& trace) {
-    Evaluation e = evaluator_.Evaluate(space_.ToGains(u));
+    Evaluation e = evaluator_.Evaluate(space_.ToDesign(u));
     Count(1, e);
     trace.Add(e, Elapsed());
     return e;
@@ -96,7 +96,7 @@ class TuneContext {
     incumbent_ = Evaluation{};
     incumbent_.cost = std::numeric_limits<double>::infinity();
     incumbent_.max_violation = std::numeric_limits<double>::infinity();
-    incumbent_.gains = space_.Baseline();
+    incumbent_.design = space_.Baseline();
   }
   bool FoundFeasible() const { return incumbent_.feasible; }
   std::vector<HistoryRow>& History() { return history_; }

@@ -87,8 +87,8 @@ TuneRow RunOne(const Context& ctx, const std::string& path, const std::string& k
   const TuneSummary& s = r.summary;
   r.base = Aggregate(s.baseline);
   r.tuned = Aggregate(s.best);
-  r.base_margins = MarginsOf(CheckStability(p, s.baseline.gains, 2));
-  r.tuned_margins = MarginsOf(CheckStability(p, s.best.gains, 2));
+  r.base_margins = MarginsOf(CheckStability(p, s.baseline.design.front(), 2));
+  r.tuned_margins = MarginsOf(CheckStability(p, s.best.design.front(), 2));
   r.ratio = s.best.cost / s.baseline.cost;
   double last = std::numeric_limits<double>::infinity();
   for (const HistoryRow& h : s.history) {
@@ -121,7 +121,7 @@ Json RowJson(const TuneRow& r) {
                    {"failing_criteria", r.base_margins.failing},
                    {"min_margin", Num(r.base_margins.min_margin)},
                    {"min_margin_criterion", r.base_margins.min_id},
-                   {"gains", GainsToOrderedJson(s.baseline.gains)}};
+                   {"gains", GainsToOrderedJson(s.baseline.design.front())}};
   j["tuned"] = {{"ITAE", Num(r.tuned.ITAE)},
                 {"est_rms", Num(r.tuned.est_rms)},
                 {"u_max", Num(r.tuned.u_max)},
@@ -129,7 +129,7 @@ Json RowJson(const TuneRow& r) {
                 {"failing_criteria", r.tuned_margins.failing},
                 {"min_margin", Num(r.tuned_margins.min_margin)},
                 {"min_margin_criterion", r.tuned_margins.min_id},
-                {"gains", GainsToOrderedJson(s.best.gains)}};
+                {"gains", GainsToOrderedJson(s.best.design.front())}};
   j["evaluations"] = s.evaluations;
   j["wall_time_s"] = s.wall_time;
   j["termination"] = s.termination;
@@ -178,7 +178,7 @@ Section TuningSection(Context& ctx) {
     std::string hist = "problem,evaluation,best_feasible_over_baseline\n";
     for (const auto& r : rows) {
       const TuneSummary& s = r.summary;
-      const Gains& g = s.best.gains;
+      const Gains& g = s.best.design.front();
       std::string gamma;
       for (std::size_t i = 0; i < g.Gamma.size(); ++i) gamma += (i ? " " : "") + Fmt(g.Gamma[i], 10);
       raw.Add({r.name, r.kind, std::to_string(r.scenarios), Fmt(s.baseline.cost, 10),
@@ -277,7 +277,7 @@ Section TuningSection(Context& ctx) {
   {
     Table t({"problem", "delta1", "delta2", "K", "L", "Gamma", "stages"}, "lrrrrll");
     for (const auto& r : rows) {
-      const Gains& g = r.summary.best.gains;
+      const Gains& g = r.summary.best.design.front();
       std::string stages;
       for (const auto& st : r.summary.stages) stages += (stages.empty() ? "" : "; ") + st;
       t.Add({r.name, Fmt(g.delta1, 5), Fmt(g.delta2, 5), Fmt(g.K, 5), Fmt(g.L, 5), GammaText(g),
