@@ -56,6 +56,7 @@ add_library(dobtc
   src/objective.cpp
   src/tuner.cpp
   src/nlopt_driver.cpp
+  src/gather_scatter.cpp
   src/ceres_refine.cpp
   src/report/report.cpp
   src/report/gnuplot.cpp

@@ -99,7 +99,8 @@ std::vector<Metrics> SimulateLanes(const LoopSetup& setup, const std::vector<Gai
   std::vector<Metrics> out(lanes.size());
   const int ring_size = setup.sim.Rule().RingSize();
   const int n_items = static_cast<int>(items.size());
-  const int threads = std::max(1, options.threads);
+  // No more threads than work items: an idle team member would only spin at the barrier.
+  const int threads = std::max(1, std::min(options.threads, n_items));
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
   for (int it = 0; it < n_items; ++it) {
     const std::vector<int>& members = items[static_cast<std::size_t>(it)];

@@ -81,24 +81,42 @@ struct ResidualSink {
   }
 };
 
+/// The residuals of every scenario's rollout, one block per scenario in one residual vector;
+/// the scenarios' rollouts run in parallel (OpenMP): each writes only its own block, so the
+/// residuals do not depend on the thread count.
 struct RolloutResiduals {
+  struct Scenario {
+    DisturbanceCoefficients<double> dist;
+    double w_track, w_est;
+  };
   const LoopSetup* setup;
-  DisturbanceCoefficients<double> dist;
+  std::vector<Scenario> scenarios;
   int q;
   Reparameterization reparam;
   long stride;
-  double w_track, w_est;
-  std::atomic<long>* evaluations;
+  long n_res;  ///< residuals per scenario
+  int threads;
+  std::atomic<long>* evaluations;  ///< rollouts run
 
   template <typename T>
   bool operator()(const T* theta, T* residuals) const {
-    ++*evaluations;
+    const int S = static_cast<int>(scenarios.size());
+    *evaluations += S;
     GainsT<T> g;
     ThetaToGains(theta, q, reparam, &g);
-    std::vector<T> ring(static_cast<std::size_t>(q * setup->sim.Rule().RingSize()));
-    ResidualSink<T> sink{residuals, stride, w_track, w_est, setup->sim.h};
-    RunClosedLoop(*setup, g, q, dist, ring.empty() ? nullptr : ring.data(), sink);
-    return sink.finite;
+    std::vector<char> finite(static_cast<std::size_t>(S), 1);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(std::max(1, std::min(threads, S)))
+    for (int s = 0; s < S; ++s) {
+      const Scenario& sc = scenarios[static_cast<std::size_t>(s)];
+      std::vector<T> ring(static_cast<std::size_t>(q * setup->sim.Rule().RingSize()));
+      ResidualSink<T> sink{residuals + static_cast<long>(s) * n_res, stride, sc.w_track,
+                           sc.w_est, setup->sim.h};
+      RunClosedLoop(*setup, g, q, sc.dist, ring.empty() ? nullptr : ring.data(), sink);
+      finite[static_cast<std::size_t>(s)] = sink.finite ? 1 : 0;
+    }
+    for (char f : finite)
+      if (!f) return false;
+    return true;
   }
 };
 
@@ -172,19 +190,19 @@ bool RunCeresStage(TuneContext& ctx, const Gains& start, long max_evals, Trace& 
   const long n_res = 2 * ((N + stride - 1) / stride);
   std::atomic<long> evaluations{0};
   ceres::Problem problem;
+  auto* f = new RolloutResiduals{&setup, {}, q, rp, stride, n_res, ev.Threads(), &evaluations};
   for (std::size_t s = 0; s < p.scenarios.size(); ++s) {
     // Normalise by the baseline's ITAE and est_rms^2 so the two terms weigh as in the objective.
     const double n_track = ev.Normaliser("ITAE", s);
     const double n_est = ev.Normaliser("est_rms", s);
-    auto* f = new RolloutResiduals{&setup, CoefficientsOf(p.scenarios[s]), q, rp, stride,
-                                   w_track * static_cast<double>(stride) / n_track,
-                                   w_est * static_cast<double>(stride) / (setup.sim.T * n_est * n_est),
-                                   &evaluations};
-    problem.AddResidualBlock(
-        new ceres::AutoDiffCostFunction<RolloutResiduals, ceres::DYNAMIC, kRefineParameters>(
-            f, static_cast<int>(n_res)),
-        nullptr, theta.data());
+    f->scenarios.push_back({CoefficientsOf(p.scenarios[s]),
+                            w_track * static_cast<double>(stride) / n_track,
+                            w_est * static_cast<double>(stride) / (setup.sim.T * n_est * n_est)});
   }
+  problem.AddResidualBlock(
+      new ceres::AutoDiffCostFunction<RolloutResiduals, ceres::DYNAMIC, kRefineParameters>(
+          f, static_cast<int>(n_res * static_cast<long>(p.scenarios.size()))),
+      nullptr, theta.data());
   std::vector<int> constant;
   for (int i = 0; i < kRefineParameters; ++i)
     if (!vary[static_cast<std::size_t>(i)] || (i >= 5 + q)) constant.push_back(i);
@@ -224,7 +242,9 @@ bool RunCeresStage(TuneContext& ctx, const Gains& start, long max_evals, Trace& 
       (max_evals - 1) * static_cast<long>(p.scenarios.size()) / kJetRolloutCost;
   opt.max_num_iterations = static_cast<int>(std::clamp<long>(
       rollout_budget / (8 * static_cast<long>(p.scenarios.size())), 1, 10));
-  opt.num_threads = 1;  // Ceres sums per-thread partial costs: one thread keeps runs identical
+  // Ceres sums per-thread partial costs: one Ceres thread keeps runs identical; the rollouts
+  // of the scenarios run in parallel inside the one residual block instead.
+  opt.num_threads = 1;
   opt.logging_type = ceres::SILENT;
   opt.minimizer_progress_to_stdout = false;
   opt.function_tolerance = 1e-8;

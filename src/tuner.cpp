@@ -1,10 +1,9 @@
 #include "dobtc/tuner.hpp"
 
-#include <omp.h>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <stdexcept>
 #include <utility>
 
 #include "dobtc/batch.hpp"
@@ -22,7 +21,8 @@ struct AlgorithmName {
 };
 constexpr std::array<AlgorithmName, 7> kAlgorithms{{
     {Algorithm::kPipeline, "pipeline",
-     "isres (half the budget) -> cobyla from the 3 best distinct points -> ceres (sat/tanh)"},
+     "isres (half the budget, concurrent instances) -> cobyla from the best distinct points "
+     "(concurrent) -> ceres (sat/tanh)"},
     {Algorithm::kIsres, "isres", "NLopt GN_ISRES: global, constraints by stochastic ranking"},
     {Algorithm::kAuglagIsres, "auglag-isres",
      "NLopt AUGLAG (augmented Lagrangian) around GN_ISRES: global"},
@@ -35,30 +35,62 @@ constexpr std::array<AlgorithmName, 7> kAlgorithms{{
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-/// Up to `count` feasible points of `history`, best first, at least `min_distance` apart in
-/// the unit cube (max norm); the incumbent if none is feasible.
+// Local starts closer than this (max norm in the unit cube) to each other are one start.
+constexpr double kMinStartDistance = 0.05;
+
+double MaxNormDistance(const std::vector<double>& a, const std::vector<double>& b) {
+  double d = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) d = std::max(d, std::fabs(a[i] - b[i]));
+  return d;
+}
+
+/// Up to `count` points of `history`, at least `min_distance` apart in the unit cube (max
+/// norm) and from every point of `used`: the feasible ones best first, then (to fill the
+/// packs when few are feasible) the infeasible ones with the least violation first; if none
+/// and `fallback`, the incumbent.
 std::vector<std::vector<double>> DistinctStarts(const internal::TuneContext& ctx,
                                                 const std::vector<HistoryRow>& history,
-                                                int count, double min_distance) {
+                                                int count, double min_distance,
+                                                const std::vector<std::vector<double>>& used,
+                                                bool fallback) {
   std::vector<const HistoryRow*> rows;
-  for (const HistoryRow& r : history)
-    if (r.feasible) rows.push_back(&r);
-  std::stable_sort(rows.begin(), rows.end(),
-                   [](const HistoryRow* a, const HistoryRow* b) { return a->cost < b->cost; });
+  for (const HistoryRow& r : history) rows.push_back(&r);
+  std::stable_sort(rows.begin(), rows.end(), [](const HistoryRow* a, const HistoryRow* b) {
+    if (a->feasible != b->feasible) return a->feasible;
+    return a->feasible ? a->cost < b->cost : a->max_violation < b->max_violation;
+  });
   std::vector<std::vector<double>> starts;
   for (const HistoryRow* r : rows) {
+    if (static_cast<int>(starts.size()) >= count) break;
+    if (!std::isfinite(r->cost) && !r->feasible) continue;  // diverged: no place to start
     const std::vector<double> u = ctx.Space().ToUnit(r->design);
     bool far = true;
-    for (const auto& s : starts) {
-      double d = 0;
-      for (std::size_t i = 0; i < u.size(); ++i) d = std::max(d, std::fabs(u[i] - s[i]));
-      far = far && d >= min_distance;
-    }
+    for (const auto& s : starts) far = far && MaxNormDistance(u, s) >= min_distance;
+    for (const auto& s : used) far = far && MaxNormDistance(u, s) >= min_distance;
     if (far) starts.push_back(u);
-    if (static_cast<int>(starts.size()) >= count) break;
   }
-  if (starts.empty()) starts.push_back(ctx.Space().ToUnit(ctx.Incumbent().design));
+  if (starts.empty() && fallback) starts.push_back(ctx.Space().ToUnit(ctx.Incumbent().design));
   return starts;
+}
+
+/// Concurrent instances so that a round of S-lane evaluations fills whole packs on two
+/// cores: lcm(S, 2 kBatchLanes) / S, i.e. 16 for one scenario, 4 for 12.
+int InstancesToFill(int lanes) {
+  const int target = 2 * kBatchLanes;
+  int a = lanes, b = target;
+  while (b != 0) {
+    const int r = a % b;
+    a = b;
+    b = r;
+  }
+  return std::max(1, target / a);  // lcm / S = target / gcd
+}
+
+/// ISRES population for one of several instances with `evals` evaluations each: about
+/// kIsresGenerations generations, within [2 (n + 1), NLopt's default 20 (n + 1)].
+constexpr long kIsresGenerations = 10;
+int IsresPopulation(int n, long evals) {
+  return static_cast<int>(std::clamp<long>(evals / kIsresGenerations, 2L * (n + 1), 20L * (n + 1)));
 }
 
 }  // namespace
@@ -99,14 +131,18 @@ void TuneContext::Count(long n, const Evaluation& e) {
 }
 
 std::vector<Evaluation> TuneContext::EvaluateMany(const std::vector<std::vector<double>>& us,
-                                                  Trace& trace) {
+                                                  Trace& trace,
+                                                  const std::vector<std::string>* labels) {
   std::vector<Design> designs;
   designs.reserve(us.size());
   for (const auto& u : us) designs.push_back(space_.ToDesign(u));
   std::vector<Evaluation> out = evaluator_.EvaluateMany(designs);
-  for (const Evaluation& e : out) {
-    Count(1, e);
-    trace.Add(e, Elapsed());
+  if (out.size() != designs.size())
+    throw std::logic_error("PointEvaluator::EvaluateMany returned the wrong number of results");
+  const double t = Elapsed();
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    Count(1, out[i]);
+    trace.Add(out[i], t, labels ? (*labels)[i] : std::string());
   }
   return out;
 }
@@ -118,7 +154,7 @@ void TuneContext::Merge(const Trace& trace) {
     HistoryRow r;
     r.evaluation = static_cast<long>(history_.size()) + 1;
     r.elapsed = trace.times[i];
-    r.stage = trace.stage;
+    r.stage = i < trace.labels.size() && !trace.labels[i].empty() ? trace.labels[i] : trace.stage;
     r.cost = e.cost;
     r.feasible = e.feasible;
     r.max_violation = e.max_violation;
@@ -128,12 +164,13 @@ void TuneContext::Merge(const Trace& trace) {
   }
 }
 
-void RunRandomStage(TuneContext& ctx, long max_evals, std::uint64_t seed, Trace& trace) {
+void RunRandomStage(TuneContext& ctx, long max_evals, std::uint64_t seed, Trace& trace,
+                    double deadline) {
   SplitMix64 rng(seed);
   const int n = ctx.Space().Dimension();
   constexpr long kChunk = 4 * kBatchLanes;  // points per batch-kernel call
   long done = 0;
-  while (done < max_evals && !ctx.Interrupted()) {
+  while (done < max_evals && !StageOver(ctx, deadline)) {
     const long m = std::min(kChunk, max_evals - done);
     std::vector<std::vector<double>> us(static_cast<std::size_t>(m), std::vector<double>(n));
     for (auto& u : us)
@@ -191,13 +228,49 @@ TuneSummary TuneDesign(const PointEvaluator& evaluator, const SearchSpace01& spa
   }
   const long remaining_budget = budget - ctx.Used();
 
-  auto run_nlopt = [&](Algorithm a, const std::vector<double>& start, long evals,
-                       std::uint64_t seed, const std::string& stage) {
+  const int n = space.Dimension();
+  // Concurrent instances per stage: enough that one round fills whole packs of kBatchLanes
+  // lanes on two cores (lcm(S, 2 kBatchLanes) lanes for S lanes per evaluation). It depends
+  // on the problem only, never on the thread count: the results do not either.
+  const int lanes = std::max(1, evaluator.LanesPerEvaluation());
+  const int instances = InstancesToFill(lanes);
+  // With a time limit, the pipeline's stages share the time as they share the budget.
+  const double T = options.time_limit;
+  const double global_deadline = T > 0 ? 0.5 * T : 0.0;
+  const double local_deadline = T > 0 ? (smooth ? 0.85 : 1.0) * T : 0.0;
+
+  auto stage_line = [&](const std::string& stage, const internal::Trace& t, long count,
+                        long rounds) {
+    out.stages.push_back(stage + ": " + std::to_string(t.points.size()) + " evaluations" +
+                         (count > 1 ? ", " + std::to_string(count) + " instances in " +
+                                          std::to_string(rounds) + " batches"
+                                    : ""));
+  };
+  // A global stage: `count` ISRES-type instances from u0, the budget split evenly.
+  auto run_global = [&](Algorithm a, long evals, int count, double deadline,
+                        const std::string& stage) {
+    if (evals <= 0) return;
+    count = static_cast<int>(std::max<long>(1, std::min<long>(count, evals)));
+    std::vector<internal::NloptInstance> ins(static_cast<std::size_t>(count));
+    for (int i = 0; i < count; ++i) {
+      internal::NloptInstance& in = ins[static_cast<std::size_t>(i)];
+      // ISRES's first individual is its start: the baseline (or warm start) for instance 0,
+      // a uniform random point for the others (not n copies of one point).
+      in.u0 = u0;
+      if (i > 0) {
+        SplitMix64 rng(options.seed + 104729 * static_cast<std::uint64_t>(i));
+        for (double& x : in.u0) x = rng.Uniform();
+      }
+      in.max_evals = evals / count + (i < evals % count ? 1 : 0);
+      in.seed = options.seed + 7919 * static_cast<std::uint64_t>(i);  // instance 0: the seed
+      in.population = count > 1 ? IsresPopulation(n, in.max_evals) : 0;
+      in.label = count > 1 ? stage + "#" + std::to_string(i + 1) : stage;
+    }
     internal::Trace t(stage);
     ctx.SetStage(stage);
-    internal::RunNloptStage(ctx, a, start, evals, seed, t);
+    const long rounds = internal::RunNloptInstances(ctx, a, ins, deadline, t);
     ctx.Merge(t);
-    out.stages.push_back(stage + ": " + std::to_string(t.points.size()) + " evaluations");
+    stage_line(stage, t, count, rounds);
   };
   auto run_ceres = [&](const Gains& start, long evals) {
     internal::Trace t("ceres");
@@ -207,43 +280,61 @@ TuneSummary TuneDesign(const PointEvaluator& evaluator, const SearchSpace01& spa
     ctx.Merge(t);
     out.stages.push_back("ceres: " + msg);
   };
-  auto multistart = [&](long evals) {
-    const std::vector<std::vector<double>> starts = DistinctStarts(ctx, ctx.History(), 3, 0.05);
-    const int n = static_cast<int>(starts.size());
-    const long each = std::max<long>(1, evals / n);
-    std::vector<internal::Trace> traces(static_cast<std::size_t>(n));
-    const int threads = std::max(1, std::min(options.threads, n));
-#pragma omp parallel for schedule(static, 1) num_threads(threads)
-    for (int i = 0; i < n; ++i) {
-      traces[static_cast<std::size_t>(i)].stage = "cobyla#" + std::to_string(i + 1);
-      internal::RunNloptStage(ctx, Algorithm::kCobyla, starts[static_cast<std::size_t>(i)], each,
-                              options.seed + 1000 + static_cast<std::uint64_t>(i),
-                              traces[static_cast<std::size_t>(i)]);
+  // The local stage: cobyla from the best distinct points of the history, as many concurrent
+  // instances as fill the packs; while budget is left (instances converge early), another
+  // round from the next best points not yet used as starts.
+  auto multistart = [&](long evals, double deadline) {
+    internal::Trace t("cobyla");
+    ctx.SetStage("cobyla");
+    std::vector<std::vector<double>> used;
+    long left = evals, rounds = 0, started = 0;
+    for (int round = 0; left > 0 && !internal::StageOver(ctx, deadline); ++round) {
+      // After the first round, a start must be worth a COBYLA simplex (n + 1 points) and more.
+      const long min_each = round == 0 ? 1 : 4 * (n + 1);
+      const int want = static_cast<int>(std::min<long>(instances, left / min_each));
+      if (want < 1) break;
+      const std::vector<std::vector<double>> starts =
+          DistinctStarts(ctx, ctx.History(), want, kMinStartDistance, used, round == 0);
+      if (starts.empty()) break;
+      const int k = static_cast<int>(starts.size());
+      std::vector<internal::NloptInstance> ins(static_cast<std::size_t>(k));
+      for (int i = 0; i < k; ++i) {
+        internal::NloptInstance& in = ins[static_cast<std::size_t>(i)];
+        in.u0 = starts[static_cast<std::size_t>(i)];
+        in.max_evals = left / k + (i < left % k ? 1 : 0);
+        in.seed = options.seed + 1000 + static_cast<std::uint64_t>(started + i);
+        in.label = "cobyla#" + std::to_string(started + i + 1);
+      }
+      internal::Trace r("cobyla");
+      rounds += internal::RunNloptInstances(ctx, Algorithm::kCobyla, ins, deadline, r);
+      ctx.Merge(r);  // the next round's starts see these points
+      for (std::size_t i = 0; i < r.points.size(); ++i) t.Add(r.points[i], r.times[i], r.labels[i]);
+      left -= static_cast<long>(r.points.size());
+      started += k;
+      used.insert(used.end(), starts.begin(), starts.end());
+      if (r.points.empty()) break;
     }
-    for (const auto& t : traces) {  // fixed order: independent of the thread count
-      ctx.Merge(t);
-      out.stages.push_back(t.stage + ": " + std::to_string(t.points.size()) + " evaluations");
-    }
+    stage_line("cobyla", t, started, rounds);
   };
 
   switch (options.algorithm) {
     case Algorithm::kPipeline: {
-      run_nlopt(Algorithm::kIsres, u0, remaining_budget / 2, options.seed, "isres");
+      run_global(Algorithm::kIsres, remaining_budget / 2, instances, global_deadline, "isres");
       const long local = smooth ? (ctx.Remaining() * 4) / 5 : ctx.Remaining();
-      if (!ctx.Interrupted()) {
-        ctx.SetStage("cobyla");
-        multistart(local);
-      }
+      if (!ctx.Interrupted()) multistart(local, local_deadline);
       if (smooth && !ctx.Interrupted() && ctx.Remaining() > 0)
         run_ceres(ctx.Incumbent().design.front(), ctx.Remaining());
       break;
     }
     case Algorithm::kIsres:
     case Algorithm::kAuglagIsres:
+      run_global(options.algorithm, remaining_budget, instances, 0.0,
+                 std::string(ToString(options.algorithm)));
+      break;
     case Algorithm::kCobyla:
-    case Algorithm::kAuglagBobyqa:
-      run_nlopt(options.algorithm, u0, remaining_budget, options.seed,
-                std::string(ToString(options.algorithm)));
+    case Algorithm::kAuglagBobyqa:  // local methods from the baseline: one instance
+      run_global(options.algorithm, remaining_budget, 1, 0.0,
+                 std::string(ToString(options.algorithm)));
       break;
     case Algorithm::kCeres:
       if (!smooth)

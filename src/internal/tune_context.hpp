@@ -2,12 +2,14 @@
 // The state one tuning run shares between its stages: the evaluator, the unit-cube map, the
 // evaluation budget, the clock, the stop flag, the history and the incumbent.
 //
-// Thread use: independent starts may evaluate concurrently. Each start records into its own
-// Trace; traces are merged in start order afterwards, so the history and the incumbent do not
-// depend on which thread ran what.
+// Thread use: only one thread evaluates at a time (a stage's own, or the gather-scatter
+// coordinator of concurrent optimiser instances, gather_scatter.hpp); the points go to a Trace
+// in evaluation order and traces are merged in a fixed order, so the history and the incumbent
+// do not depend on the thread count.
 
 #include <atomic>
 #include <chrono>
+#include <cstdint>
 #include <limits>
 #include <mutex>
 #include <string>
@@ -35,10 +37,12 @@ struct Trace {
   bool has_best = false;
   Evaluation best;
   std::vector<double> times;  ///< [s] since the run started, per point
+  std::vector<std::string> labels;  ///< per point: its history stage ("" = `stage`)
 
-  void Add(const Evaluation& e, double elapsed = 0.0) {
+  void Add(const Evaluation& e, double elapsed = 0.0, const std::string& label = "") {
     points.push_back(e);
     times.push_back(elapsed);
+    labels.push_back(label);
     if (!has_best || Better(e, best)) {
       best = e;
       has_best = true;
@@ -83,8 +87,10 @@ class TuneContext {
   }
   /// Counts work done outside Evaluate (e.g. Ceres's autodiff rollouts) against the budget.
   void CountExternal(long n) { used_ += n; }
-  /// Evaluates several points at once in the batch kernel (one pack per 8 points).
-  std::vector<Evaluation> EvaluateMany(const std::vector<std::vector<double>>& us, Trace& trace);
+  /// Evaluates several points at once in the batch kernel (one EvaluateMany call); `labels`
+  /// (optional, one per point) name each point's history stage.
+  std::vector<Evaluation> EvaluateMany(const std::vector<std::vector<double>>& us, Trace& trace,
+                                       const std::vector<std::string>* labels = nullptr);
 
   /// Appends a finished trace (history, incumbent) — call in a fixed order.
   void Merge(const Trace& trace);
@@ -124,14 +130,32 @@ class TuneContext {
   std::vector<HistoryRow> history_;
 };
 
-/// NLopt stage: runs `algorithm` from u0 for at most `max_evals` evaluations.
+/// One NLopt optimiser instance of a stage.
+struct NloptInstance {
+  std::vector<double> u0;  ///< start, unit cube
+  long max_evals = 0;      ///< its share of the budget
+  std::uint64_t seed = 1;  ///< nlopt::srand in its thread (ISRES's population)
+  int population = 0;      ///< ISRES population (0: NLopt's default 20 (n + 1))
+  std::string label;       ///< history stage
+};
+/// NLopt stage: runs the instances concurrently (a thread each) against one gather-scatter
+/// evaluator; their points go to `trace` round by round. `deadline` [s] (0: none) stops the
+/// stage like the time limit. Returns the number of rounds (EvaluateMany calls).
+long RunNloptInstances(TuneContext& ctx, Algorithm algorithm,
+                       const std::vector<NloptInstance>& instances, double deadline, Trace& trace);
+/// NLopt stage of one instance: runs `algorithm` from u0 for at most `max_evals` evaluations.
 void RunNloptStage(TuneContext& ctx, Algorithm algorithm, const std::vector<double>& u0,
                    long max_evals, std::uint64_t seed, Trace& trace);
 /// Uniform random search, evaluated in batches.
-void RunRandomStage(TuneContext& ctx, long max_evals, std::uint64_t seed, Trace& trace);
+void RunRandomStage(TuneContext& ctx, long max_evals, std::uint64_t seed, Trace& trace,
+                    double deadline = 0);
 /// Ceres refinement from `start`; returns the refined gains' evaluation (in trace) or nothing.
 /// `message` says what happened.
 bool RunCeresStage(TuneContext& ctx, const Gains& start, long max_evals, Trace& trace,
                    std::string* message);
+/// Whether the run or the stage must stop: Interrupted(), or `deadline` [s] (> 0) passed.
+inline bool StageOver(const TuneContext& ctx, double deadline) {
+  return ctx.Interrupted() || (deadline > 0 && ctx.Elapsed() >= deadline);
+}
 
 }  // namespace dobtc::internal
