@@ -35,6 +35,9 @@ constexpr std::array<AlgorithmName, 7> kAlgorithms{{
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// Least evaluations per local start, in units of n + 1 (COBYLA's first simplex).
+constexpr long kLocalEvalsPerDimension = 4;
+
 // Local starts closer than this (max norm in the unit cube) to each other are one start.
 constexpr double kMinStartDistance = 0.05;
 
@@ -289,9 +292,11 @@ TuneSummary TuneDesign(const PointEvaluator& evaluator, const SearchSpace01& spa
     std::vector<std::vector<double>> used;
     long left = evals, rounds = 0, started = 0;
     for (int round = 0; left > 0 && !internal::StageOver(ctx, deadline); ++round) {
-      // After the first round, a start must be worth a COBYLA simplex (n + 1 points) and more.
-      const long min_each = round == 0 ? 1 : 4 * (n + 1);
-      const int want = static_cast<int>(std::min<long>(instances, left / min_each));
+      // A start must be worth more than COBYLA's first simplex (n + 1 points): a small budget
+      // runs fewer instances (at least one in the first round).
+      const long min_each = kLocalEvalsPerDimension * (n + 1);
+      const int want = static_cast<int>(
+          std::min<long>(instances, std::max<long>(round == 0 ? 1 : 0, left / min_each)));
       if (want < 1) break;
       const std::vector<std::vector<double>> starts =
           DistinctStarts(ctx, ctx.History(), want, kMinStartDistance, used, round == 0);

@@ -1,5 +1,6 @@
 // Section 5: the search algorithms compared at equal evaluation budgets on a few presets,
-// several seeds: best feasible cost against evaluations, and a final table.
+// several seeds: best feasible cost against evaluations, and a final table; then at equal
+// wall time (--time-limit 1, 3, 10 s, 2 threads, seed 1).
 
 #include <algorithm>
 #include <cmath>
@@ -235,8 +236,102 @@ Section AlgorithmsSection(Context& ctx) {
     md << ctx.Plot(name, "Algorithms on " + preset, plot.str(), 800, 500) << "\n";
   }
 
+  // Equal wall time: every algorithm with a time limit and a budget it cannot exhaust, so the
+  // limit stops it (the local methods may converge first: see the evals).
+  const std::vector<double> limits = quick ? std::vector<double>{0.5} : std::vector<double>{1, 3, 10};
+  constexpr long kUnlimitedBudget = 100000000;
+  struct TimedRun {
+    std::string preset, algorithm;
+    double limit = 0, ratio = kInf, wall = 0;
+    long evaluations = 0;
+    bool feasible = false;
+    std::string error;
+  };
+  std::vector<TimedRun> timed;
+  {
+    int n_timed = 0, k = 0;
+    for (const auto& p : presets)
+      for (Algorithm a : algorithms)
+        if (!(a == Algorithm::kCeres && p.find("-sgn") != std::string::npos))
+          n_timed += static_cast<int>(limits.size());
+    for (const auto& preset : presets) {
+      const Problem problem = LoadProblem(ctx.PaperPreset(preset));
+      const bool smooth = problem.sim.switch_function != SwitchFunction::kSgn;
+      for (Algorithm a : algorithms) {
+        if (a == Algorithm::kCeres && !smooth) continue;
+        for (double limit : limits) {
+          ctx.Progress(5, "equal time: " + std::string(ToString(a)) + " on " + preset + ", " +
+                              Fixed(limit, 1) + " s (" + std::to_string(++k) + "/" +
+                              std::to_string(n_timed) + ")");
+          TimedRun r;
+          r.preset = preset;
+          r.algorithm = std::string(ToString(a));
+          r.limit = limit;
+          try {
+            TuneOptions opt;
+            opt.algorithm = a;
+            opt.budget = kUnlimitedBudget;
+            opt.time_limit = limit;
+            opt.seed = seeds.front();
+            opt.threads = 2;
+            const TuneSummary s = Tune(problem, opt);
+            r.feasible = s.found_feasible;
+            r.ratio = s.found_feasible ? s.best.cost / s.baseline.cost : kInf;
+            r.evaluations = s.evaluations;
+            r.wall = s.wall_time;
+          } catch (const std::exception& e) {
+            r.error = e.what();
+          }
+          timed.push_back(r);
+        }
+      }
+    }
+    Table raw({"preset", "algorithm", "time_limit_s", "feasible", "best_ratio", "evaluations",
+               "wall_time_s", "error"});
+    for (const auto& r : timed)
+      raw.Add({r.preset, r.algorithm, Fmt(r.limit, 4), r.feasible ? "1" : "0", Fmt(r.ratio, 10),
+               std::to_string(r.evaluations), Fmt(r.wall, 4), r.error});
+    ctx.Write("algorithms-equal-time.csv", raw.Csv());
+  }
+  md << "### At equal wall time\n\n"
+     << "Each algorithm with `--time-limit` ";
+  for (std::size_t i = 0; i < limits.size(); ++i) md << (i ? ", " : "") << Fmt(limits[i], 3) << " s";
+  md << ", a budget it cannot use up (" << kUnlimitedBudget
+     << " evaluations), seed " << seeds.front()
+     << ", 2 threads: best feasible cost / baseline cost (evaluations done). The pipeline gives "
+        "its global stage half the time and its local stage the rest (sgn) or 85 % of it "
+        "(sat, then ceres). Local methods stop when they converge. Raw data "
+        "`algorithms-equal-time.csv`.\n\n";
+  Json timed_headline = Json::object();
+  for (const auto& preset : presets) {
+    std::vector<std::string> header{"algorithm"};
+    for (double l : limits) header.push_back(Fmt(l, 3) + " s");
+    Table t(header, "l" + std::string(limits.size(), 'r'));
+    Json hp = Json::object();
+    for (Algorithm a : algorithms) {
+      const std::string name(ToString(a));
+      std::vector<std::string> row{name};
+      Json ha = Json::object();
+      bool any = false;
+      for (double l : limits)
+        for (const auto& r : timed)
+          if (r.preset == preset && r.algorithm == name && r.limit == l) {
+            any = true;
+            row.push_back(r.error.empty() ? Fmt(r.ratio, 4) + " (" + std::to_string(r.evaluations) + ")"
+                                          : "error: " + r.error);
+            ha[Fmt(l, 3)] = Num(r.ratio);
+          }
+      if (!any) continue;
+      t.Add(row);
+      hp[name] = ha;
+    }
+    timed_headline[preset] = hp;
+    md << "#### " << preset << "\n\n" << t.Markdown() << "\n";
+  }
+
   Section s;
   s.markdown = md.str();
+  s.headline["equal_time"] = timed_headline;
   for (std::size_t ai = 0; ai < algorithms.size(); ++ai) {
     std::vector<std::string> row{std::string(ToString(algorithms[ai]))};
     row.insert(row.end(), snippet_cells[ai].begin(), snippet_cells[ai].end());

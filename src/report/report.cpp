@@ -150,6 +150,11 @@ std::string Context::PaperPreset(const std::string& stem) const {
 std::string Context::RobustProblem(const std::string& stem) const {
   return (std::filesystem::path(options_.problems_dir) / "robust" / (stem + ".toml")).string();
 }
+std::string Context::ResultsFile(const std::string& name) const {
+  std::filesystem::path problems = std::filesystem::path(options_.problems_dir).lexically_normal();
+  if (problems.filename().empty()) problems = problems.parent_path();  // "problems/"
+  return (problems.parent_path() / "results" / name).string();
+}
 
 }  // namespace report
 

@@ -48,6 +48,8 @@ class Context {
   /// problems/paper/<stem>.toml, problems/robust/<stem>.toml
   std::string PaperPreset(const std::string& stem) const;
   std::string RobustProblem(const std::string& stem) const;
+  /// results/<name>, beside the problems directory (files kept on purpose, e.g. best-known.csv).
+  std::string ResultsFile(const std::string& name) const;
 
  private:
   BenchOptions options_;

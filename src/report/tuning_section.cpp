@@ -3,7 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <limits>
+#include <map>
 #include <sstream>
 #include <vector>
 
@@ -135,6 +137,46 @@ Json RowJson(const TuneRow& r) {
   j["termination"] = s.termination;
   j["stages"] = s.stages;
   return j;
+}
+
+/// results/best-known.csv (bench/best-known.sh): the best feasible cost per paper preset of
+/// long runs over several seeds, and the line saying how it was made.
+struct BestKnown {
+  bool present = false;
+  std::string made_by;
+  std::map<std::string, double> cost;
+  std::map<std::string, std::string> how;  ///< "budget 30000, seeds 1 2 3"
+};
+BestKnown ReadBestKnown(const std::string& path) {
+  BestKnown b;
+  std::ifstream in(path);
+  if (!in) return b;
+  b.present = true;
+  std::string line;
+  bool header = true;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    if (line[0] == '#') {
+      b.made_by = line.substr(line.find_first_not_of("# "));
+      continue;
+    }
+    if (header) {  // preset,best_cost,budget,seeds_run,best_seed
+      header = false;
+      continue;
+    }
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    std::string x;
+    while (std::getline(ss, x, ',')) f.push_back(x);
+    if (f.size() < 4) continue;
+    try {
+      b.cost[f[0]] = f[1] == "inf" ? std::numeric_limits<double>::infinity() : std::stod(f[1]);
+    } catch (const std::exception&) {
+      continue;  // a malformed row: that preset has no best-known value
+    }
+    b.how[f[0]] = "budget " + f[2] + ", seeds " + f[3];
+  }
+  return b;
 }
 
 }  // namespace
@@ -270,7 +312,43 @@ Section TuningSection(Context& ctx) {
     }
     return t.Markdown();
   };
-  md << "### Paper presets (bold: ratio <= 0.5)\n\n" << table("paper") << "\n"
+  // The pipeline at the default budget against the best-known value of each paper preset.
+  const BestKnown best_known = ReadBestKnown(ctx.ResultsFile("best-known.csv"));
+  int n_known = 0, n_within = 0;
+  std::string known_table;
+  if (best_known.present) {
+    Table t({"problem", "tuned cost", "best known", "gap", "best known from"}, "lrrrl");
+    for (const auto& r : rows) {
+      if (r.kind != "paper") continue;
+      const auto it = best_known.cost.find(r.name);
+      if (it == best_known.cost.end() || !std::isfinite(it->second)) {
+        t.Add({r.name, Fmt(r.summary.best.cost, 6), "-", "-", "-"});
+        continue;
+      }
+      ++n_known;
+      const double gap = r.summary.found_feasible ? r.summary.best.cost / it->second - 1.0
+                                                  : std::numeric_limits<double>::infinity();
+      const bool within = gap <= 0.01;
+      n_within += within ? 1 : 0;
+      t.Add({r.name, Fmt(r.summary.best.cost, 6), Fmt(it->second, 6),
+             (within ? "**" : "") + Fixed(100.0 * gap, 2) + " %" + (within ? "**" : ""),
+             best_known.how.at(r.name)});
+    }
+    known_table = t.Markdown();
+  }
+  md << "### Paper presets (bold: ratio <= 0.5)\n\n" << table("paper") << "\n";
+  if (!best_known.present) {
+    md << "*No best-known values (results/best-known.csv is missing; bench/best-known.sh makes "
+          "it).*\n\n";
+  } else {
+    md << "### Against the best-known values (gap = tuned / best known - 1; bold: within 1 %)\n\n"
+       << "**" << n_within << " of " << n_known
+       << " presets with a best-known value are within 1 % of it.** Best-known values: the best "
+          "feasible cost of long pipeline runs, from `results/best-known.csv`, made by: `"
+       << best_known.made_by << "`. A negative gap: this run beat the stored value.\n\n"
+       << known_table << "\n";
+  }
+  md
      << "### Robust problems (12 scenarios each: ITAE and est_rms are means over the scenarios, "
         "u_max and tv_per_s maxima)\n\n"
      << table("robust") << "\n";
@@ -393,6 +471,10 @@ Section TuningSection(Context& ctx) {
     per[r.name] = {{"objective_ratio", Num(r.ratio)}, {"feasible", r.summary.found_feasible}};
   h["objective_ratio"] = per;
   h["tuning_seconds"] = total_time;
+  if (best_known.present) {
+    h["best_known_presets"] = n_known;
+    h["within_1pct_of_best_known"] = n_within;
+  }
   return s;
 }
 
