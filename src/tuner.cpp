@@ -92,6 +92,8 @@ int InstancesToFill(int lanes) {
 /// ISRES population for one of several instances with `evals` evaluations each: about
 /// kIsresGenerations generations, within [2 (n + 1), NLopt's default 20 (n + 1)].
 constexpr long kIsresGenerations = 10;
+// The global stage's share of the default budget (TuneOptions::budget = 3000).
+constexpr long kPlannedGlobalEvals = 1500;
 int IsresPopulation(int n, long evals) {
   return static_cast<int>(std::clamp<long>(evals / kIsresGenerations, 2L * (n + 1), 20L * (n + 1)));
 }
@@ -266,7 +268,11 @@ TuneSummary TuneDesign(const PointEvaluator& evaluator, const SearchSpace01& spa
       }
       in.max_evals = evals / count + (i < evals % count ? 1 : 0);
       in.seed = options.seed + 7919 * static_cast<std::uint64_t>(i);  // instance 0: the seed
-      in.population = count > 1 ? IsresPopulation(n, in.max_evals) : 0;
+      // The population is sized for this instance's share of the budget, and at most for its
+      // share of the default budget: a time-limited run (a budget it never uses up) must
+      // still run generations, not just sample its first population.
+      in.population =
+          count > 1 ? IsresPopulation(n, std::min(in.max_evals, kPlannedGlobalEvals / count)) : 0;
       in.label = count > 1 ? stage + "#" + std::to_string(i + 1) : stage;
     }
     internal::Trace t(stage);
