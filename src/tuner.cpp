@@ -21,8 +21,8 @@ struct AlgorithmName {
 };
 constexpr std::array<AlgorithmName, 7> kAlgorithms{{
     {Algorithm::kPipeline, "pipeline",
-     "isres (half the budget, concurrent instances) -> cobyla from the best distinct points "
-     "(concurrent) -> ceres (sat/tanh)"},
+     "isres (a third of the budget) -> cobyla from the best distinct points -> ceres "
+     "(sat/tanh); concurrent instances"},
     {Algorithm::kIsres, "isres", "NLopt GN_ISRES: global, constraints by stochastic ranking"},
     {Algorithm::kAuglagIsres, "auglag-isres",
      "NLopt AUGLAG (augmented Lagrangian) around GN_ISRES: global"},
@@ -34,6 +34,12 @@ constexpr std::array<AlgorithmName, 7> kAlgorithms{{
 }};
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// The pipeline's global stage gets 1/kGlobalShare of the budget (and of the time limit), the
+// local stage the rest (4/5 of it with sat/tanh, then ceres). A third, not a half as before
+// the stages ran in batches: the concurrent cobyla starts each get a smaller share, and at an
+// equal budget of 3000 a third gave the better result on 11 of 12 paper presets tried.
+constexpr long kGlobalShare = 3;
 
 // Least evaluations per local start, in units of n + 1 (COBYLA's first simplex).
 constexpr long kLocalEvalsPerDimension = 4;
@@ -241,7 +247,7 @@ TuneSummary TuneDesign(const PointEvaluator& evaluator, const SearchSpace01& spa
   const int instances = InstancesToFill(lanes);
   // With a time limit, the pipeline's stages share the time as they share the budget.
   const double T = options.time_limit;
-  const double global_deadline = T > 0 ? 0.5 * T : 0.0;
+  const double global_deadline = T > 0 ? T / static_cast<double>(kGlobalShare) : 0.0;
   const double local_deadline = T > 0 ? (smooth ? 0.85 : 1.0) * T : 0.0;
 
   auto stage_line = [&](const std::string& stage, const internal::Trace& t, long count,
@@ -330,7 +336,8 @@ TuneSummary TuneDesign(const PointEvaluator& evaluator, const SearchSpace01& spa
 
   switch (options.algorithm) {
     case Algorithm::kPipeline: {
-      run_global(Algorithm::kIsres, remaining_budget / 2, instances, global_deadline, "isres");
+      run_global(Algorithm::kIsres, remaining_budget / kGlobalShare, instances, global_deadline,
+                 "isres");
       const long local = smooth ? (ctx.Remaining() * 4) / 5 : ctx.Remaining();
       if (!ctx.Interrupted()) multistart(local, local_deadline);
       if (smooth && !ctx.Interrupted() && ctx.Remaining() > 0)

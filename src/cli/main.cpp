@@ -2,8 +2,10 @@
 // (Ahmed et al., IEEE Access 2020). See README.md and SPEC.md.
 
 #include <CLI/CLI.hpp>
+#include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <vector>
 
@@ -22,9 +24,27 @@ void WriteOutput(const std::string& path, const std::string& text) {
   }
 }
 
+namespace {
+
+// OpenMP's idle team threads spin before they sleep (libgomp: GOMP_SPINCOUNT iterations, by
+// default 300000). Between the tuner's batches, while the optimiser threads pick their next
+// points, that spinning burns a core (measured under load: 1.04 s vs 0.53 s user CPU for the
+// same 1000-evaluation run, and a longer wall time). So dobtc runs with
+// OMP_WAIT_POLICY=passive (threads sleep at once) unless the user chose a policy. libgomp
+// reads it when it is loaded, before main: set it and execute this program once more; if
+// that fails, carry on as we are.
+void PreferPassiveOpenMpWaiting(char** argv) {
+  if (std::getenv("OMP_WAIT_POLICY") || std::getenv("GOMP_SPINCOUNT")) return;
+  if (::setenv("OMP_WAIT_POLICY", "passive", 1) != 0) return;
+  ::execv("/proc/self/exe", argv);
+}
+
+}  // namespace
+
 }  // namespace dobtc::cli
 
 int main(int argc, char** argv) {
+  dobtc::cli::PreferPassiveOpenMpWaiting(argv);
   CLI::App app{
       "dobtc: disturbance-observer-based sliding-mode tracking control of a quadrotor\n"
       "(Ahmed et al., IEEE Access 2020): simulate, check stability criteria, tune gains,\n"

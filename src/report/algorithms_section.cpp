@@ -299,7 +299,7 @@ Section AlgorithmsSection(Context& ctx) {
   md << ", a budget it cannot use up (" << kUnlimitedBudget
      << " evaluations), seed " << seeds.front()
      << ", 2 threads: best feasible cost / baseline cost (evaluations done). The pipeline gives "
-        "its global stage half the time and its local stage the rest (sgn) or 85 % of it "
+        "its global stage a third of the time and its local stage the rest (sgn) or 85 % of it "
         "(sat, then ceres). Local methods stop when they converge. Raw data "
         "`algorithms-equal-time.csv`.\n\n";
   Json timed_headline = Json::object();
