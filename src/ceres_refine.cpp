@@ -138,9 +138,12 @@ class StopCallback : public ceres::IterationCallback {
   long max_, reserve_;
 };
 
-// An autodiff rollout (Jet with kRefineParameters derivatives) costs about this many scalar
-// rollouts (measured with `dobtc bench`'s kernel section); it is charged so to the budget.
-constexpr long kJetRolloutCost = 15;
+// An autodiff rollout (Jet with kRefineParameters derivatives) costs about this many
+// evaluations of the batched search (one lane of a SIMD pack): measured 40 ms of CPU per Jet
+// rollout against 0.64 ms per batched one-scenario evaluation on roll-parabolic-sat (1 thread).
+// (It was 15 when the other stages evaluated one scalar rollout at a time.) It is charged so to
+// the budget: the budget counts compute, whichever stage spends it.
+constexpr long kJetRolloutCost = 60;
 
 // Residuals kept per rollout: enough to resolve the responses, few enough for dense QR.
 constexpr long kResidualStepsPerRollout = 4000;

@@ -276,7 +276,7 @@ TEST_P(EveryAlgorithm, GivesTheSameHistoryAndSummaryForOneAndTwoThreads) {
   const Problem p = Preset("roll-ramp-sat");  // sat: ceres runs too
   TuneOptions o;
   o.algorithm = a;
-  o.budget = 160;
+  o.budget = 400;  // ceres needs 3 autodiff rollouts' worth (180)
   o.seed = 5;
   o.threads = 1;
   const TuneSummary one = Tune(p, o);

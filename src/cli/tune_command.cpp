@@ -123,7 +123,7 @@ int RunTune(const TuneArgs& a) {
   j["seed"] = s.seed;
   j["threads"] = a.threads;
   j["budget"] = a.budget;
-  j["evaluations"] = s.evaluations;          // budget units (an autodiff rollout counts 15/S)
+  j["evaluations"] = s.evaluations;          // budget units (an autodiff rollout counts 60/S)
   j["evaluated_points"] = s.history.size();  // rows of history.csv
   j["wall_time_s"] = s.wall_time;
   j["interrupted"] = s.interrupted;
