@@ -79,6 +79,7 @@ add_library(dobtc_tune
   src/tune/objective.cpp
   src/tune/tuner.cpp
   src/tune/nlopt_driver.cpp
+  src/tune/gather_scatter.cpp
   src/tune/ceres_refine.cpp
 )
 target_include_directories(dobtc_tune PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include/tune)
