@@ -55,6 +55,7 @@ add_library(dobtc
   src/search_space.cpp
   src/objective.cpp
   src/tuner.cpp
+  src/pareto.cpp
   src/nlopt_driver.cpp
   src/ceres_refine.cpp
   src/report/report.cpp
@@ -64,6 +65,7 @@ add_library(dobtc
   src/report/reproduction_section.cpp
   src/report/tuning_section.cpp
   src/report/algorithms_section.cpp
+  src/report/pareto_section.cpp
   src/report/machine_section.cpp
 )
 # The benchmark report's machine section prints how the library was built (dobtc bench).
@@ -82,6 +84,7 @@ add_executable(dobtc_cli
   src/cli/tables.cpp
   src/cli/check_command.cpp
   src/cli/tune_command.cpp
+  src/cli/pareto_command.cpp
   src/cli/bench_command.cpp
 )
 target_include_directories(dobtc_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

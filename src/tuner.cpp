@@ -151,7 +151,16 @@ TuneSummary Tune(const Problem& problem, const TuneOptions& options) {
     throw InputError(problem.path, 0, "[search]",
                      "nothing to search: give at least one gain a [lo, hi] box");
   const ObjectiveEvaluator evaluator(problem, options.threads);
-  internal::TuneContext ctx(evaluator, space, options, &evaluator);
+  return Tune(evaluator, space, options, &evaluator);
+}
+
+TuneSummary Tune(const PointEvaluator& evaluator, const SearchSpace01& space,
+                 const TuneOptions& options, const ObjectiveEvaluator* simulation) {
+  if (options.budget < 1) throw InputError("--budget", 0, "", "must be >= 1");
+  if (space.Dimension() == 0)
+    throw InputError("[search]", 0, "", "nothing to search: give at least one gain a [lo, hi] box");
+  const std::string problem_path = simulation ? simulation->GetProblem().path : "";
+  internal::TuneContext ctx(evaluator, space, options, simulation);
   TuneSummary out;
   out.algorithm = std::string(ToString(options.algorithm));
   out.seed = options.seed;
@@ -160,11 +169,23 @@ TuneSummary Tune(const Problem& problem, const TuneOptions& options) {
     internal::Trace t("baseline");
     t.Add(evaluator.Baseline());
     ctx.Merge(t);
-    if (!space.Contains(problem.baseline)) ctx.DropIncumbent();
+    if (!space.Contains(space.Baseline())) ctx.DropIncumbent();
   }
-  const std::vector<double> u0 = space.ToUnit(problem.baseline);
-  const long budget = options.budget - 1;  // the baseline was one evaluation
-  const bool smooth = problem.sim.switch_function != SwitchFunction::kSgn;
+  // Warm starts: evaluated once each (in one batch), then offered to the stages below.
+  std::vector<std::vector<double>> warm;
+  for (const Gains& g : options.starts) warm.push_back(space.ToUnit(g));
+  if (!warm.empty()) {
+    internal::Trace t("start");
+    ctx.SetStage("start");
+    ctx.EvaluateMany(warm, t);
+    ctx.Merge(t);
+    out.stages.push_back("start: " + std::to_string(t.points.size()) + " evaluations");
+  }
+  const std::vector<double> u0 = warm.empty() ? space.ToUnit(space.Baseline()) : warm.front();
+  // The baseline was one evaluation (not counted by the context), the starts are counted.
+  const long budget = std::max<long>(0, options.budget - 1 - ctx.Used());
+  const bool smooth =
+      simulation && simulation->GetProblem().sim.switch_function != SwitchFunction::kSgn;
 
   auto run_nlopt = [&](Algorithm a, const std::vector<double>& start, long evals,
                        std::uint64_t seed, const std::string& stage) {
@@ -183,7 +204,17 @@ TuneSummary Tune(const Problem& problem, const TuneOptions& options) {
     out.stages.push_back("ceres: " + msg);
   };
   auto multistart = [&](long evals) {
-    const std::vector<std::vector<double>> starts = DistinctStarts(ctx, ctx.History(), 3, 0.05);
+    std::vector<std::vector<double>> starts = DistinctStarts(ctx, ctx.History(), 3, 0.05);
+    // The warm starts too, ahead of the best points (those already among them once).
+    for (auto w = warm.rbegin(); w != warm.rend(); ++w) {
+      double d = 1.0;
+      for (const auto& s : starts) {
+        double m = 0;
+        for (std::size_t i = 0; i < s.size(); ++i) m = std::max(m, std::fabs(s[i] - (*w)[i]));
+        d = std::min(d, m);
+      }
+      if (d > 0.0) starts.insert(starts.begin(), *w);
+    }
     const int n = static_cast<int>(starts.size());
     const long each = std::max<long>(1, evals / n);
     std::vector<internal::Trace> traces(static_cast<std::size_t>(n));
@@ -221,9 +252,9 @@ TuneSummary Tune(const Problem& problem, const TuneOptions& options) {
       break;
     case Algorithm::kCeres:
       if (!smooth)
-        throw InputError(problem.path, 0, "[simulation] switch",
+        throw InputError(problem_path, 0, "[simulation] switch",
                          "the ceres algorithm needs smooth switching (sat or tanh), not sgn");
-      run_ceres(problem.baseline, budget);
+      run_ceres(warm.empty() ? space.Baseline() : space.ToGains(warm.front()), budget);
       break;
     case Algorithm::kRandom: {
       internal::Trace t("random");

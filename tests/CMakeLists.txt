@@ -12,6 +12,7 @@ set(DOBTC_TEST_SOURCES
   problem_test.cpp
   stability_test.cpp
   tuner_test.cpp
+  pareto_test.cpp
 )
 add_executable(dobtc_tests ${DOBTC_TEST_SOURCES})
 target_link_libraries(dobtc_tests PRIVATE dobtc Ceres::ceres GTest::gtest_main dobtc_warnings)

@@ -15,12 +15,15 @@
 ///   4. Tuning results: the 32 paper presets and the 4 robust problems, baseline vs tuned
 ///      (pipeline, seed 1), convergence plots.
 ///   5. Algorithms compared at equal evaluation budgets, several seeds.
-///   6. Machine and build.
+///   6. Pareto fronts (pareto.hpp): three paper presets, objective against tv_per_s, sgn vs
+///      sat vs tanh on one plot, the paper's gains placed against them.
+///   7. Machine and build.
 ///
 /// Every file is written atomically (atomic_file.hpp); report.md is written last. Problem
 /// files are read from `problems_dir` (problems/paper/*.toml, problems/robust/*.toml).
 
 #include <functional>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -32,7 +35,7 @@ struct BenchOptions {
   std::string problems_dir = "problems";  ///< holds paper/ and robust/
   std::string command_line;        ///< printed at the top of report.md ("dobtc bench ...")
   std::string gnuplot = "gnuplot"; ///< the gnuplot executable
-  std::vector<int> sections{1, 2, 3, 4, 5, 6};  ///< which sections to run (others: skipped)
+  std::vector<int> sections{1, 2, 3, 4, 5, 6, 7};  ///< which sections to run (others: skipped)
   /// One line per step ("[bench 4/6] tuning roll-parabolic-sat (7/32)"); default: stderr.
   std::function<void(const std::string&)> progress;
 };
@@ -51,5 +54,22 @@ BenchResult RunBenchmarkReport(const BenchOptions& options);
 
 /// The sections and what --quick changes, for `dobtc bench --help`.
 std::string BenchHelp();
+
+/// One front of `dobtc pareto` (pareto.hpp) for a plot: its points and its baseline.
+struct FrontSeries {
+  std::string label;                             ///< "sat", "roll-parabolic-sat", ...
+  std::vector<std::pair<double, double>> points; ///< (metric, objective), by increasing metric
+  double baseline_metric = 0, baseline_objective = 0;
+  bool baseline_feasible = false;
+};
+/// Renders DIR/<name>.png with gnuplot: every front (lines and points, numbered when there is
+/// one) and each baseline (a marker, hollow if infeasible), the metric on x (log scale when it
+/// spans more than a decade), tune's objective on y. Writes DIR/<name>.gp and DIR/<name>.dat
+/// (the data, one block per series) atomically and renames the PNG into place. Returns "" on
+/// success, else why the plot is missing (gnuplot absent or failing); never throws for that.
+std::string PlotParetoFronts(const std::string& dir, const std::string& name,
+                             const std::string& title, const std::string& metric,
+                             const std::vector<FrontSeries>& series,
+                             const std::string& gnuplot = "gnuplot");
 
 }  // namespace dobtc

@@ -17,6 +17,7 @@
 
 #include "dobtc/objective.hpp"
 #include "dobtc/problem.hpp"
+#include "dobtc/search_space.hpp"
 
 namespace dobtc {
 
@@ -50,6 +51,11 @@ struct TuneOptions {
   int threads = 2;
   std::function<void(const TuneProgress&)> progress;  ///< called now and then (any thread)
   const std::atomic<bool>* stop = nullptr;            ///< set to stop early (Ctrl-C)
+  /// Warm starts (e.g. a neighbouring run's gains): evaluated first, after the baseline (each
+  /// one evaluation of the budget; a feasible one can become the incumbent), the first one is
+  /// where the global stage starts instead of the baseline, and every one is a start of the
+  /// local multistart besides the best points found. Gains outside the boxes are clamped.
+  std::vector<Gains> starts;
 };
 
 /// One evaluated point, for history.csv.
@@ -80,5 +86,13 @@ struct TuneSummary {
 
 /// Runs the search. Throws InputError if the problem has nothing to search.
 TuneSummary Tune(const Problem& problem, const TuneOptions& options);
+
+/// The same search on any evaluator: a problem's ObjectiveEvaluator, one that adds limits
+/// (pareto.hpp), or an analytic test problem. `simulation` is the simulation-backed objective
+/// behind `evaluator`, if there is one: the Ceres stage needs its problem (and runs only for
+/// sat/tanh switching); without it that stage is skipped. Tune(problem, options) is
+/// Tune(ObjectiveEvaluator(problem), SearchSpace01(problem), options, &that evaluator).
+TuneSummary Tune(const PointEvaluator& evaluator, const SearchSpace01& space,
+                 const TuneOptions& options, const ObjectiveEvaluator* simulation = nullptr);
 
 }  // namespace dobtc

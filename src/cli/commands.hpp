@@ -22,6 +22,7 @@ struct Command {
 Command AddSimulateCommand(CLI::App& app);
 Command AddCheckCommand(CLI::App& app);
 Command AddTuneCommand(CLI::App& app);
+Command AddParetoCommand(CLI::App& app);
 Command AddBenchCommand(CLI::App& app);
 
 /// Writes `text` to `path` atomically, or to stdout if path is "-".

@@ -28,14 +28,16 @@ int main(int argc, char** argv) {
   CLI::App app{
       "dobtc: disturbance-observer-based sliding-mode tracking control of a quadrotor\n"
       "(Ahmed et al., IEEE Access 2020): simulate, check stability criteria, tune gains,\n"
-      "benchmark. Problems are TOML files (see problems/ and SPEC.md section 8).\n"
+      "trade-off fronts (pareto), benchmark. Problems are TOML files (see problems/ and\n"
+      "SPEC.md section 8).\n"
       "Exit status: 0 success, 1 a criterion fails / no feasible point, 2 bad input.",
       "dobtc"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "dobtc 0.1.0");
   const std::vector<dobtc::cli::Command> commands{
       dobtc::cli::AddSimulateCommand(app), dobtc::cli::AddCheckCommand(app),
-      dobtc::cli::AddTuneCommand(app), dobtc::cli::AddBenchCommand(app)};
+      dobtc::cli::AddTuneCommand(app), dobtc::cli::AddParetoCommand(app),
+      dobtc::cli::AddBenchCommand(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

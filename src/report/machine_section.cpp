@@ -1,4 +1,4 @@
-// Section 6: machine and build. The compiler, build type and flags come from CMake as compile
+// Section 7: machine and build. The compiler, build type and flags come from CMake as compile
 // definitions of this file (CMakeLists.txt, set_source_files_properties).
 
 #include <sys/utsname.h>
@@ -111,7 +111,7 @@ std::string UtcNow() {
 
 Section MachineSection(Context& ctx,
                        const std::vector<std::pair<std::string, double>>& section_seconds) {
-  ctx.Progress(6, "machine and build");
+  ctx.Progress(7, "machine and build");
   struct utsname u{};
   std::string os = "unknown";
   if (::uname(&u) == 0) os = std::string(u.sysname) + " " + u.release + " " + u.machine;
@@ -139,7 +139,7 @@ Section MachineSection(Context& ctx,
   t.Add({"gnuplot", ctx.GnuplotOk() ? ctx.GnuplotVersion() : "**missing**: " + ctx.GnuplotProblem()});
 
   std::ostringstream md;
-  md << "## 6. Machine and build\n\n" << t.Markdown() << "\n";
+  md << "## 7. Machine and build\n\n" << t.Markdown() << "\n";
   if (!section_seconds.empty()) {
     Table st({"section", "wall time [s]"});
     for (const auto& [name, secs] : section_seconds) st.Add({name, Fixed(secs, 1)});

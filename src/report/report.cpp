@@ -157,16 +157,18 @@ std::string Context::RobustProblem(const std::string& stem) const {
 
 namespace {
 
-const char* const kTitles[6] = {
+constexpr int kSections = 7;
+const char* const kTitles[kSections] = {
     "Kernel throughput",
     "The paper's \"integrator-free\" claim, measured",
     "Paper reproduction (Figs. 6-33)",
     "Tuning results",
     "Algorithms compared",
+    "Pareto fronts: tracking against chattering",
     "Machine and build",
 };
-const char* const kKeys[6] = {"kernel", "quadrature", "reproduction", "tuning", "algorithms",
-                              "machine"};
+const char* const kKeys[kSections] = {"kernel", "quadrature", "reproduction", "tuning",
+                                      "algorithms", "pareto", "machine"};
 
 }  // namespace
 
@@ -188,11 +190,15 @@ std::string BenchHelp() {
          "     (1000 evaluations) on roll-parabolic-sat, altitude-ramp-sat, yaw-chirp-sgn,\n"
          "     seeds 1-3 (the deterministic local methods cobyla, auglag-bobyqa, ceres once);\n"
          "     best feasible cost against evaluations.\n"
-         "  6. Machine and build: CPU, cores, compiler, flags, ISA clone, commit, date.\n"
+         "  6. Pareto fronts (dobtc pareto, tv_per_s): roll-parabolic, pitch-ramp, yaw-chirp,\n"
+         "     each with sgn, sat and tanh switching on one plot, the paper's gains placed\n"
+         "     against them (6 points, budget 1400 per front, seed 1).\n"
+         "  7. Machine and build: CPU, cores, compiler, flags, ISA clone, commit, date.\n"
          "--quick (a smoke run, under 2 minutes): fewer timing repetitions and a shorter naive\n"
          "Simpson sweep; tuning budget 60 on 4 presets (one per channel) and 1 robust problem;\n"
          "algorithms with budget 60 on 1 preset and 1 seed; section 3 keeps every 200th sample\n"
-         "of its curves (full: every 50th). Sections 2 and 6 are the same.\n"
+         "of its curves (full: every 50th); pareto fronts of 3 points, budget 60. Sections 2 and 7\n"
+         "are the same.\n"
          "Full run: about 10 minutes on 2 cores (most of it section 4). Exit 1 if a plot could\n"
          "not be rendered (e.g. gnuplot missing: the report says so); exit 2 on bad input.";
 }
@@ -207,7 +213,7 @@ BenchResult RunBenchmarkReport(const BenchOptions& options) {
                      "no paper/ presets in this directory; run from the repository root or "
                      "pass --problems DIR");
   for (int s : options.sections)
-    if (s < 1 || s > 6) throw InputError("--sections", 0, "", "sections are 1..6");
+    if (s < 1 || s > kSections) throw InputError("--sections", 0, "", "sections are 1..7");
   if (options.out_dir.empty()) throw InputError("--out", 0, "", "must not be empty");
   {
     std::error_code ec;
@@ -215,7 +221,7 @@ BenchResult RunBenchmarkReport(const BenchOptions& options) {
     if (ec) throw std::runtime_error(options.out_dir + ": cannot create directory: " + ec.message());
   }
 
-  Context ctx(options, 6);
+  Context ctx(options, kSections);
   if (!ctx.GnuplotOk())
     ctx.Message("dobtc bench: warning: " + ctx.GnuplotProblem() +
                         "; the report is written, its plots are listed as missing");
@@ -228,7 +234,7 @@ BenchResult RunBenchmarkReport(const BenchOptions& options) {
                 options.out_dir
           : options.command_line;
 
-  std::vector<std::string> md(6);
+  std::vector<std::string> md(kSections);
   std::string snippets;
   Json headline = Json::object();
   headline["generated_by"] = command;
@@ -240,7 +246,7 @@ BenchResult RunBenchmarkReport(const BenchOptions& options) {
     return std::find(options.sections.begin(), options.sections.end(), n) !=
            options.sections.end();
   };
-  for (int n = 1; n <= 6; ++n) {
+  for (int n = 1; n <= kSections; ++n) {
     const std::string heading = "## " + std::to_string(n) + ". " + kTitles[n - 1];
     if (!selected(n)) {
       md[n - 1] = heading + "\n\n*Skipped in this run (not selected with --sections).*\n";
@@ -254,7 +260,8 @@ BenchResult RunBenchmarkReport(const BenchOptions& options) {
       case 3: s = report::ReproductionSection(ctx); break;
       case 4: s = report::TuningSection(ctx); break;
       case 5: s = report::AlgorithmsSection(ctx); break;
-      case 6: s = report::MachineSection(ctx, times); break;
+      case 6: s = report::ParetoSection(ctx); break;
+      case 7: s = report::MachineSection(ctx, times); break;
     }
     const double secs = report::SecondsSince(t0);
     times.emplace_back(kTitles[n - 1], secs);
@@ -285,7 +292,7 @@ BenchResult RunBenchmarkReport(const BenchOptions& options) {
   out << "Raw data: the `.csv` / `.json` files next to this report; every plot has its gnuplot "
          "script (`.gp`) and data (`.dat`), so `gnuplot NAME.gp` in this directory redraws it. "
          "Headline numbers: `report.json`.\n\n";
-  for (int n = 1; n <= 6; ++n) {
+  for (int n = 1; n <= kSections; ++n) {
     std::string anchor = std::to_string(n) + "-" + kTitles[n - 1];
     std::string slug;
     for (char c : anchor) {

@@ -69,6 +69,7 @@ Section QuadratureSection(Context& ctx);
 Section ReproductionSection(Context& ctx);
 Section TuningSection(Context& ctx);
 Section AlgorithmsSection(Context& ctx);
+Section ParetoSection(Context& ctx);
 /// `section_seconds`: the wall time of each section that ran before (title, seconds).
 Section MachineSection(Context& ctx,
                        const std::vector<std::pair<std::string, double>>& section_seconds);

@@ -1,0 +1,160 @@
+#pragma once
+/// \file pareto.hpp
+/// `dobtc pareto` (issue 12): the trade-off between a problem's objective (tune's cost,
+/// objective.hpp) and one metric (chattering tv_per_s, effort or u_max, aggregated over the
+/// scenarios like the objective), as the non-dominated set of points with their gains, under
+/// the constraints `tune` enforces (the criteria, D1, D2, the u_max / tv limits).
+///
+/// Method: the epsilon-constraint ladder on the tune pipeline (tuner.hpp), chosen because it
+/// reuses tune's constraint handling, criteria and batch evaluator unchanged (a population
+/// method such as pagmo's NSGA-II has no constraints). With N = `points`:
+///   rung 0     the unconstrained optimum: Tune as is (same seed and budget share as `tune`);
+///              its metric m_hi is the upper end of the front;
+///   rung min   Tune minimising the metric itself under the same constraints, from rung 0's
+///              gains; its metric m_lo is the lower end;
+///   rung i     i = 1..N-1: Tune of the objective with the extra limit metric <= eps_i,
+///              eps_i = m_hi (m_lo / m_hi)^(i / (N-1)) (geometric; linear if m_lo <= 0), so
+///              eps_{N-1} = m_lo (1 + 1e-9); warm-started from rung i-1's gains and the rung-min gains
+///              (feasible for every rung).
+/// Every rung shares one evaluator (the batch kernel; the limit is a wrapper around it). The
+/// budget is the total: N + 1 equal shares (N = 1: all of it, so `--points 1` is `tune`).
+/// The rung-min point marks the lower end only: the last rung supersedes it (it is a candidate
+/// only if that rung found nothing). Every candidate (each rung's best) is re-simulated by the
+/// evaluator's single-point path and kept only if feasible; dominated and duplicate points are
+/// dropped, so the front has at most N points.
+///
+/// Reproducibility: as Tune, the same seed gives the same front for any thread count.
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "dobtc/objective.hpp"
+#include "dobtc/problem.hpp"
+#include "dobtc/search_space.hpp"
+#include "dobtc/tuner.hpp"
+
+namespace dobtc {
+
+/// The metrics `--metric` accepts (SPEC 6 names): tv_per_s, effort, u_max; rotor_sat_frac is
+/// named for vehicle problems (SPEC 10) and refused for channel problems.
+const std::vector<std::string>& ParetoMetricNames();
+/// Throws InputError("--metric") unless `metric` is usable with a channel problem.
+void CheckParetoMetric(const std::string& metric);
+
+/// `metric` of a point aggregated over its scenarios (mean or max of the per-scenario raw
+/// values, in SPEC 6 units, not normalised); +inf if any rollout diverged or there are none.
+double AggregateMetric(const Evaluation& e, const std::string& metric, Aggregate aggregate);
+
+/// Another evaluator with the limit AggregateMetric <= epsilon added to its constraints
+/// (c = metric / epsilon - 1, named "<metric>_limit"; none if epsilon is +inf), and scored by
+/// the objective or by the aggregated metric itself (then cost = +inf if diverged).
+/// Thread safety: as `base`.
+class MetricLimitedEvaluator : public PointEvaluator {
+ public:
+  enum class Cost { kObjective, kMetric };
+  MetricLimitedEvaluator(const PointEvaluator& base, std::string metric, Aggregate aggregate,
+                         double epsilon, Cost cost);
+  Evaluation Evaluate(const Gains& gains) const override;
+  std::vector<Evaluation> EvaluateMany(const std::vector<Gains>& gains) const override;
+  const std::vector<std::string>& ConstraintNames() const override { return names_; }
+  const Evaluation& Baseline() const override { return baseline_; }
+
+ private:
+  Evaluation Wrap(Evaluation e) const;
+
+  const PointEvaluator& base_;
+  std::string metric_;
+  Aggregate aggregate_;
+  double epsilon_;
+  Cost cost_;
+  std::vector<std::string> names_;
+  Evaluation baseline_;
+};
+
+struct ParetoProgress {
+  int rung = 0;          ///< 1-based, in the order run
+  int rungs = 0;
+  std::string rung_name; ///< "unconstrained", "min tv_per_s", "tv_per_s <= 123.4"
+  long evaluations = 0;  ///< over the whole ladder so far
+  long budget = 0;
+  double elapsed = 0;    ///< [s] since the ladder started
+  TuneProgress tune;     ///< the running rung's own
+};
+
+struct ParetoOptions {
+  std::string metric = "tv_per_s";
+  int points = 8;              ///< front points asked for (rungs 0..N-1), 1..kMaxParetoPoints
+  long budget = 3000;          ///< evaluations over the whole ladder
+  Algorithm algorithm = Algorithm::kPipeline;  ///< of every rung
+  std::uint64_t seed = 1;      ///< rung 0 uses it as is, rung r seed + 7919 r
+  int threads = 2;
+  std::function<void(const ParetoProgress&)> progress;  ///< called now and then
+  const std::atomic<bool>* stop = nullptr;  ///< Ctrl-C: the running rung stops, no more start
+};
+constexpr int kMaxParetoPoints = 64;
+/// Each rung needs at least this many evaluations (a baseline, the starts, a few steps).
+constexpr long kMinRungBudget = 10;
+
+/// One rung of the ladder: what it ran and what became of its point.
+struct ParetoRung {
+  std::string name;
+  double epsilon = 0;          ///< the metric limit (+inf: none)
+  long evaluations = 0;
+  double wall_time = 0;        ///< [s]
+  bool found_feasible = false;
+  double objective = 0, metric = 0;  ///< of its best point, re-simulated
+  std::string fate;            ///< "point 3", "dominated by point 2", "infeasible", ...
+};
+
+/// A point of the front, re-simulated (`evaluation` holds the fresh metrics).
+struct ParetoPoint {
+  Evaluation evaluation;
+  double objective = 0;  ///< tune's cost
+  double metric = 0;     ///< AggregateMetric
+  std::string rung;      ///< the rung it came from
+};
+
+/// Where the baseline gains stand against the front, in words.
+struct BaselinePlacement {
+  enum class Kind { kInfeasible, kDominated, kNonDominated };
+  Kind kind = Kind::kNonDominated;
+  int point = 0;     ///< kDominated: the (1-based) point that dominates it, nearest in metric
+  std::string text;  ///< "the baseline is dominated by point 4: same tv_per_s, 3.1x lower objective"
+};
+
+struct ParetoSummary {
+  std::string metric;
+  Aggregate aggregate = Aggregate::kMean;
+  Evaluation baseline;
+  double baseline_metric = 0;
+  std::vector<ParetoPoint> points;  ///< non-dominated, verified feasible, by increasing metric
+  std::vector<ParetoRung> rungs;    ///< in the order run
+  BaselinePlacement placement;
+  bool found_feasible = false;      ///< some point is feasible (else points is empty)
+  long evaluations = 0;             ///< budget used by every rung
+  long verifications = 0;           ///< re-simulations of the candidates (not in the budget)
+  double wall_time = 0;             ///< [s]
+  bool interrupted = false;
+  std::string termination;
+};
+
+/// Runs the ladder on any evaluator (`simulation` as for Tune: the Ceres stage needs it).
+/// The metric is read from Evaluation::metrics, aggregated by `aggregate`. Throws InputError
+/// for bad options (naming --points, --budget).
+ParetoSummary Pareto(const PointEvaluator& evaluator, const SearchSpace01& space,
+                     Aggregate aggregate, const ParetoOptions& options,
+                     const ObjectiveEvaluator* simulation = nullptr);
+/// The ladder on a problem: one ObjectiveEvaluator for every rung.
+ParetoSummary Pareto(const Problem& problem, const ParetoOptions& options);
+
+/// The baseline against `points` (sorted by metric): infeasible, dominated (by the dominating
+/// point nearest in metric), or not dominated (then where it lies). `violated` names the
+/// constraints it breaks, for the infeasible case.
+BaselinePlacement PlaceBaseline(const Evaluation& baseline, double baseline_metric,
+                                const std::vector<ParetoPoint>& points, const std::string& metric,
+                                const std::vector<std::string>& violated);
+
+}  // namespace dobtc

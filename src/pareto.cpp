@@ -1,0 +1,380 @@
+// The epsilon-constraint ladder of `dobtc pareto` (pareto.hpp).
+
+#include "dobtc/pareto.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <utility>
+
+#include "dobtc/errors.hpp"
+
+namespace dobtc {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// Metrics within this relative difference are "the same" in the baseline's placement text.
+constexpr double kSameFraction = 0.05;
+// m_lo within this fraction of m_hi: the metric cannot be traded, the front is one point.
+constexpr double kFlatFraction = 1e-9;
+// The last rung's limit is m_lo (1 + this): its warm start, the rung-min point, goes through
+// the unit cube (a log map for decade boxes), which moves gains by ~1e-16 relative and the
+// metric by a few ulps; without the slack the point that defines m_lo can miss its own limit.
+constexpr double kFloorSlack = 1e-9;
+
+std::string Num(double v, int digits = 4) {
+  if (!std::isfinite(v)) return v > 0 ? "inf" : (v < 0 ? "-inf" : "nan");
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+  return buf;
+}
+
+/// "same tv_per_s (120 vs 121)", "2.5x less tv_per_s (48 vs 120)", "1.3x more ..."
+std::string Compare(double point, double base, const std::string& name, const char* less,
+                    const char* more) {
+  const std::string values = " (" + Num(point) + " vs " + Num(base) + ")";
+  if (base == point || (std::isfinite(base) && std::fabs(point - base) <= kSameFraction * std::fabs(base)))
+    return "same " + name + values;
+  if (point < base)
+    return (point > 0 ? Num(base / point, 2) + "x " : "") + less + " " + name + values;
+  return (base > 0 ? Num(point / base, 2) + "x " : "") + more + " " + name + values;
+}
+
+bool Dominates(double obj_a, double met_a, double obj_b, double met_b) {
+  return obj_a <= obj_b && met_a <= met_b && (obj_a < obj_b || met_a < met_b);
+}
+
+}  // namespace
+
+const std::vector<std::string>& ParetoMetricNames() {
+  static const std::vector<std::string> v{"tv_per_s", "effort", "u_max", "rotor_sat_frac"};
+  return v;
+}
+
+void CheckParetoMetric(const std::string& metric) {
+  if (metric == "rotor_sat_frac")
+    throw InputError("--metric", 0, "",
+                     "rotor_sat_frac is a vehicle metric (SPEC 10); this is a channel problem: "
+                     "use tv_per_s, effort or u_max");
+  for (const std::string& m : ParetoMetricNames())
+    if (m == metric) return;
+  throw InputError("--metric", 0, "", "unknown metric '" + metric +
+                                          "'; one of tv_per_s, effort, u_max (rotor_sat_frac "
+                                          "for vehicle problems)");
+}
+
+double AggregateMetric(const Evaluation& e, const std::string& metric, Aggregate aggregate) {
+  if (e.metrics.empty()) return kInf;
+  double agg = aggregate == Aggregate::kMax ? -kInf : 0.0;
+  for (const Metrics& m : e.metrics) {
+    if (m.diverged) return kInf;
+    const double v = m.Get(metric);
+    agg = aggregate == Aggregate::kMax ? std::max(agg, v) : agg + v;
+  }
+  if (aggregate == Aggregate::kMean) agg /= static_cast<double>(e.metrics.size());
+  return agg;
+}
+
+// ---- the metric limit ------------------------------------------------------------------------
+
+MetricLimitedEvaluator::MetricLimitedEvaluator(const PointEvaluator& base, std::string metric,
+                                               Aggregate aggregate, double epsilon, Cost cost)
+    : base_(base), metric_(std::move(metric)), aggregate_(aggregate), epsilon_(epsilon),
+      cost_(cost), names_(base.ConstraintNames()) {
+  if (std::isfinite(epsilon_)) names_.push_back(metric_ + "_limit");
+  baseline_ = Wrap(base.Baseline());
+}
+
+Evaluation MetricLimitedEvaluator::Wrap(Evaluation e) const {
+  const double m = AggregateMetric(e, metric_, aggregate_);
+  if (std::isfinite(epsilon_)) {
+    // Scaled like tune's u_max / tv limits: metric / limit - 1, O(1) near the boundary. An
+    // epsilon <= 0 (a metric that reaches 0) is held as an absolute difference instead.
+    double c = epsilon_ > 0 ? m / epsilon_ - 1.0 : m - epsilon_;
+    if (!std::isfinite(c)) c = 1e3;  // diverged: as objective.cpp's limits
+    e.constraints.push_back(c);
+    e.feasible = e.feasible && c <= 0.0;
+    e.max_violation = std::max(e.max_violation, c);
+  }
+  if (cost_ == Cost::kMetric) e.cost = m;
+  return e;
+}
+
+Evaluation MetricLimitedEvaluator::Evaluate(const Gains& gains) const {
+  return Wrap(base_.Evaluate(gains));
+}
+
+std::vector<Evaluation> MetricLimitedEvaluator::EvaluateMany(const std::vector<Gains>& gains) const {
+  std::vector<Evaluation> out = base_.EvaluateMany(gains);  // the batch kernel, if base has one
+  for (Evaluation& e : out) e = Wrap(std::move(e));
+  return out;
+}
+
+// ---- the baseline in words -------------------------------------------------------------------
+
+BaselinePlacement PlaceBaseline(const Evaluation& baseline, double baseline_metric,
+                                const std::vector<ParetoPoint>& points, const std::string& metric,
+                                const std::vector<std::string>& violated) {
+  BaselinePlacement p;
+  const double bo = baseline.cost, bm = baseline_metric;
+  if (!baseline.feasible) {
+    p.kind = BaselinePlacement::Kind::kInfeasible;
+    std::string list;
+    for (const std::string& v : violated) list += (list.empty() ? "" : ", ") + v;
+    p.text = "the baseline gains are infeasible under tune's constraints" +
+             (list.empty() ? std::string() : " (violated: " + list + ")") +
+             ", so they are not placed on the front (objective " + Num(bo) + ", " + metric + " " +
+             Num(bm) + ")";
+    return p;
+  }
+  // Dominated: by the dominating point nearest in metric (the fairest comparison).
+  int best = -1;
+  for (std::size_t i = 0; i < points.size(); ++i)
+    if (Dominates(points[i].objective, points[i].metric, bo, bm) &&
+        (best < 0 || std::fabs(std::log(points[i].metric / bm)) <
+                         std::fabs(std::log(points[static_cast<std::size_t>(best)].metric / bm))))
+      best = static_cast<int>(i);
+  if (best >= 0) {
+    const ParetoPoint& q = points[static_cast<std::size_t>(best)];
+    p.kind = BaselinePlacement::Kind::kDominated;
+    p.point = best + 1;
+    p.text = "the baseline gains are dominated by point " + std::to_string(best + 1) + ": " +
+             Compare(q.metric, bm, metric, "less", "more") + ", " +
+             Compare(q.objective, bo, "objective", "lower", "higher");
+    return p;
+  }
+  p.kind = BaselinePlacement::Kind::kNonDominated;
+  std::vector<int> beaten;
+  for (std::size_t i = 0; i < points.size(); ++i)
+    if (Dominates(bo, bm, points[i].objective, points[i].metric)) beaten.push_back(static_cast<int>(i) + 1);
+  std::string where;
+  if (points.empty()) {
+    where = "there is no front to place them against";
+  } else if (bm < points.front().metric) {
+    where = "their " + metric + " (" + Num(bm) + ") is below the front's smallest (" +
+            Num(points.front().metric) + ", point 1)";
+  } else if (bm > points.back().metric) {
+    where = "their " + metric + " (" + Num(bm) + ") is above the front's largest, at objective " +
+            Num(bo) + " vs " + Num(points.back().objective);
+  } else {
+    std::size_t i = 0;
+    while (i + 1 < points.size() && points[i + 1].metric <= bm) ++i;
+    where = "they lie between points " + std::to_string(i + 1) + " and " +
+            std::to_string(std::min(i + 2, points.size())) + " (objective " + Num(bo) + ", " +
+            metric + " " + Num(bm) + ")";
+  }
+  p.text = "the baseline gains are not dominated by the front: " + where;
+  if (!beaten.empty()) {
+    std::string list;
+    for (int b : beaten) list += (list.empty() ? "" : ", ") + std::to_string(b);
+    p.text += "; they dominate point(s) " + list + " (the ladder fell short there)";
+  }
+  return p;
+}
+
+// ---- the ladder ------------------------------------------------------------------------------
+
+ParetoSummary Pareto(const PointEvaluator& evaluator, const SearchSpace01& space,
+                     Aggregate aggregate, const ParetoOptions& options,
+                     const ObjectiveEvaluator* simulation) {
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
+  CheckParetoMetric(options.metric);
+  if (options.points < 1 || options.points > kMaxParetoPoints)
+    throw InputError("--points", 0, "",
+                     "must be 1.." + std::to_string(kMaxParetoPoints) + " (got " +
+                         std::to_string(options.points) + ")");
+  const int n = options.points;
+  const int runs = n == 1 ? 1 : n + 1;  // rung 0, rung min, rungs 1..N-1
+  if (options.budget < kMinRungBudget * runs)
+    throw InputError("--budget", 0, "",
+                     "must be >= " + std::to_string(kMinRungBudget * runs) + " for " +
+                         std::to_string(n) + " points (" + std::to_string(runs) + " runs of >= " +
+                         std::to_string(kMinRungBudget) + " evaluations; got " +
+                         std::to_string(options.budget) + ")");
+  const long share = options.budget / runs;
+
+  ParetoSummary out;
+  out.metric = options.metric;
+  out.aggregate = aggregate;
+  out.baseline = evaluator.Baseline();
+  out.baseline_metric = AggregateMetric(out.baseline, options.metric, aggregate);
+
+  long used = 0;
+  int run_index = 0;
+  // One Tune run of the ladder on `ev`, its progress forwarded with the ladder's totals.
+  auto run = [&](const PointEvaluator& ev, const std::string& name, long budget,
+                 std::vector<Gains> starts, const ObjectiveEvaluator* sim) {
+    ++run_index;
+    TuneOptions to;
+    to.algorithm = options.algorithm;
+    to.budget = budget;
+    to.seed = options.seed + 7919u * static_cast<std::uint64_t>(run_index - 1);
+    to.threads = options.threads;
+    to.stop = options.stop;
+    to.starts = std::move(starts);
+    const int rung = run_index;
+    const long before = used;
+    if (options.progress)
+      to.progress = [&, rung, before, name](const TuneProgress& p) {
+        ParetoProgress pp;
+        pp.rung = rung;
+        pp.rungs = runs;
+        pp.rung_name = name;
+        pp.evaluations = before + p.evaluations;
+        pp.budget = options.budget;
+        pp.elapsed = elapsed();
+        pp.tune = p;
+        options.progress(pp);
+      };
+    TuneSummary s = Tune(ev, space, to, sim);
+    used += s.evaluations;
+    return s;
+  };
+  auto interrupted = [&] { return options.stop && options.stop->load(); };
+
+  struct Candidate {
+    Gains gains;
+    std::size_t rung;  ///< index into out.rungs
+  };
+  std::vector<Candidate> candidates;
+  auto record = [&](const std::string& name, double eps, const TuneSummary& s) {
+    ParetoRung r;
+    r.name = name;
+    r.epsilon = eps;
+    r.evaluations = s.evaluations;
+    r.wall_time = s.wall_time;
+    r.found_feasible = s.found_feasible;
+    r.objective = s.best.cost;
+    r.metric = AggregateMetric(s.best, options.metric, aggregate);
+    r.fate = s.found_feasible ? "candidate" : "no feasible point";
+    out.rungs.push_back(r);
+    if (s.found_feasible) candidates.push_back({s.best.gains, out.rungs.size() - 1});
+    out.interrupted = out.interrupted || s.interrupted;
+  };
+
+  bool floor_rung_feasible = false;  // the last rung (limit m_lo) ran and found a point
+  // Rung 0: tune as is.
+  const long first = n == 1 ? options.budget : options.budget - share * (runs - 1);
+  const TuneSummary top = run(evaluator, "unconstrained", first, {}, simulation);
+  record("unconstrained", kInf, top);
+  if (top.found_feasible && n > 1 && !interrupted()) {
+    const double m_hi = AggregateMetric(top.best, options.metric, aggregate);
+    // Rung min: the smallest feasible metric (Ceres is skipped: its surrogate is tracking).
+    const MetricLimitedEvaluator min_ev(evaluator, options.metric, aggregate, kInf,
+                                        MetricLimitedEvaluator::Cost::kMetric);
+    const TuneSummary low = run(min_ev, "min " + options.metric, share, {top.best.gains}, nullptr);
+    record("min " + options.metric, kInf, low);
+    const Gains floor_gains = low.found_feasible ? low.best.gains : top.best.gains;
+    const double m_lo = low.found_feasible ? AggregateMetric(low.best, options.metric, aggregate) : m_hi;
+    if (!(m_lo < m_hi * (1.0 - kFlatFraction))) {
+      out.rungs.back().fate += " (the metric cannot be lowered: the front is one point)";
+    } else {
+      Gains previous = top.best.gains;
+      for (int i = 1; i < n && !interrupted(); ++i) {
+        const double f = static_cast<double>(i) / static_cast<double>(n - 1);
+        const double eps = i == n - 1 ? m_lo + kFloorSlack * std::fabs(m_lo)
+                           : m_lo > 0 ? m_hi * std::pow(m_lo / m_hi, f)
+                                      : m_hi + f * (m_lo - m_hi);
+        const std::string name = options.metric + " <= " + Num(eps, 6);
+        const MetricLimitedEvaluator ev(evaluator, options.metric, aggregate, eps,
+                                        MetricLimitedEvaluator::Cost::kObjective);
+        const TuneSummary s = run(ev, name, share, {previous, floor_gains}, simulation);
+        record(name, eps, s);
+        if (s.found_feasible) previous = s.best.gains;
+        floor_rung_feasible = i == n - 1 && s.found_feasible;
+      }
+    }
+  }
+  out.evaluations = used;
+
+  // The rung-min point only marks the lower end: the last rung (limit m_lo) optimises the
+  // objective there and supersedes it; it is a candidate only if that rung found nothing.
+  if (floor_rung_feasible) {
+    for (std::size_t c = 0; c < candidates.size(); ++c)
+      if (candidates[c].rung == 1) {
+        out.rungs[1].fate = "the lower end (" + options.metric + " " + Num(out.rungs[1].metric) +
+                            "); superseded by the last rung";
+        candidates.erase(candidates.begin() + static_cast<long>(c));
+        break;
+      }
+  }
+
+  // Verify: every candidate re-simulated (single-point path) and feasible under tune's
+  // constraints; then the non-dominated ones, by increasing metric.
+  struct Verified {
+    ParetoPoint point;
+    std::size_t rung;
+  };
+  std::vector<Verified> ok;
+  for (const Candidate& c : candidates) {
+    Evaluation e = evaluator.Evaluate(c.gains);
+    ++out.verifications;
+    ParetoRung& r = out.rungs[c.rung];
+    r.objective = e.cost;
+    r.metric = AggregateMetric(e, options.metric, aggregate);
+    if (!e.feasible || !std::isfinite(e.cost) || !std::isfinite(r.metric)) {
+      r.fate = "infeasible when re-simulated (dropped)";
+      continue;
+    }
+    ParetoPoint p;
+    p.objective = e.cost;
+    p.metric = r.metric;
+    p.rung = r.name;
+    p.evaluation = std::move(e);
+    ok.push_back({std::move(p), c.rung});
+  }
+  std::stable_sort(ok.begin(), ok.end(), [](const Verified& a, const Verified& b) {
+    if (a.point.metric != b.point.metric) return a.point.metric < b.point.metric;
+    return a.point.objective < b.point.objective;
+  });
+  // Sweep by increasing metric: a point is kept iff its objective is below every kept one's.
+  std::vector<std::size_t> kept_rung;
+  for (Verified& v : ok) {
+    if (!out.points.empty() && !(v.point.objective < out.points.back().objective)) {
+      int by = 0;
+      for (std::size_t k = 0; k < out.points.size(); ++k)
+        if (Dominates(out.points[k].objective, out.points[k].metric, v.point.objective, v.point.metric) ||
+            (out.points[k].objective == v.point.objective && out.points[k].metric == v.point.metric))
+          by = static_cast<int>(k) + 1;
+      const bool same = out.points[static_cast<std::size_t>(by - 1)].objective == v.point.objective &&
+                        out.points[static_cast<std::size_t>(by - 1)].metric == v.point.metric;
+      out.rungs[v.rung].fate = (same ? "the same as point " : "dominated by point ") + std::to_string(by);
+      continue;
+    }
+    out.points.push_back(std::move(v.point));
+    kept_rung.push_back(v.rung);
+  }
+  for (std::size_t k = 0; k < out.points.size(); ++k)
+    out.rungs[kept_rung[k]].fate = "point " + std::to_string(k + 1);
+  out.found_feasible = !out.points.empty();
+
+  std::vector<std::string> violated;
+  const std::vector<std::string>& names = evaluator.ConstraintNames();
+  for (std::size_t i = 0; i < out.baseline.constraints.size() && i < names.size(); ++i)
+    if (out.baseline.constraints[i] > 0) violated.push_back(names[i]);
+  out.placement = PlaceBaseline(out.baseline, out.baseline_metric, out.points, options.metric, violated);
+  out.wall_time = elapsed();
+  if (interrupted())
+    out.termination = "interrupted (Ctrl-C): the rungs run so far";
+  else if (out.interrupted)
+    out.termination = "time limit reached: the rungs run so far";
+  else
+    out.termination = "every rung ran";
+  return out;
+}
+
+ParetoSummary Pareto(const Problem& problem, const ParetoOptions& options) {
+  CheckParetoMetric(options.metric);
+  const SearchSpace01 space(problem.search, problem.baseline);
+  if (space.Dimension() == 0)
+    throw InputError(problem.path, 0, "[search]",
+                     "nothing to search: give at least one gain a [lo, hi] box");
+  const ObjectiveEvaluator evaluator(problem, options.threads);
+  return Pareto(evaluator, space, problem.objective.aggregate, options, &evaluator);
+}
+
+}  // namespace dobtc
