@@ -123,10 +123,15 @@ BaselinePlacement PlaceBaseline(const Evaluation& baseline, double baseline_metr
     p.kind = BaselinePlacement::Kind::kInfeasible;
     std::string list;
     for (const std::string& v : violated) list += (list.empty() ? "" : ", ") + v;
+    // As a trade-off alone (the criteria aside), where would they stand?
+    Evaluation as_if = baseline;
+    as_if.feasible = true;
+    const BaselinePlacement alt = PlaceBaseline(as_if, bm, points, metric, {});
+    const std::string prefix = "the baseline gains are ";
+    p.point = alt.point;
     p.text = "the baseline gains are infeasible under tune's constraints" +
              (list.empty() ? std::string() : " (violated: " + list + ")") +
-             ", so they are not placed on the front (objective " + Num(bo) + ", " + metric + " " +
-             Num(bm) + ")";
+             "; as a trade-off alone they are " + alt.text.substr(prefix.size());
     return p;
   }
   // Dominated: by the dominating point nearest in metric (the fairest comparison).
@@ -291,18 +296,6 @@ ParetoSummary Pareto(const PointEvaluator& evaluator, const SearchSpace01& space
   }
   out.evaluations = used;
 
-  // The rung-min point only marks the lower end: the last rung (limit m_lo) optimises the
-  // objective there and supersedes it; it is a candidate only if that rung found nothing.
-  if (floor_rung_feasible) {
-    for (std::size_t c = 0; c < candidates.size(); ++c)
-      if (candidates[c].rung == 1) {
-        out.rungs[1].fate = "the lower end (" + options.metric + " " + Num(out.rungs[1].metric) +
-                            "); superseded by the last rung";
-        candidates.erase(candidates.begin() + static_cast<long>(c));
-        break;
-      }
-  }
-
   // Verify: every candidate re-simulated (single-point path) and feasible under tune's
   // constraints; then the non-dominated ones, by increasing metric.
   struct Verified {
@@ -327,6 +320,20 @@ ParetoSummary Pareto(const PointEvaluator& evaluator, const SearchSpace01& space
     p.evaluation = std::move(e);
     ok.push_back({std::move(p), c.rung});
   }
+  // The rung-min point (rung index 1) only marks the lower end: the last rung (limit m_lo)
+  // optimises the objective there and supersedes it, unless that rung has no verified point.
+  const bool floor_ok = floor_rung_feasible &&
+                        std::any_of(ok.begin(), ok.end(), [&](const Verified& v) {
+                          return v.rung == out.rungs.size() - 1;
+                        });
+  if (floor_ok)
+    for (std::size_t c = 0; c < ok.size(); ++c)
+      if (ok[c].rung == 1) {
+        out.rungs[1].fate = "the lower end (" + options.metric + " " + Num(out.rungs[1].metric) +
+                            "); superseded by the last rung";
+        ok.erase(ok.begin() + static_cast<long>(c));
+        break;
+      }
   std::stable_sort(ok.begin(), ok.end(), [](const Verified& a, const Verified& b) {
     if (a.point.metric != b.point.metric) return a.point.metric < b.point.metric;
     return a.point.objective < b.point.objective;

@@ -129,6 +129,13 @@ TEST(Pareto, ReportsOnlyFeasibleNonDominatedPointsSortedByMetric) {
   EXPECT_EQ(s.placement.kind, BaselinePlacement::Kind::kInfeasible);
   EXPECT_NE(s.placement.text.find("infeasible"), std::string::npos);
   EXPECT_NE(s.placement.text.find("sum"), std::string::npos) << "names the violated constraint";
+  // (4.5, 4.5): f1 = 8.5, f2 = 41: as a trade-off alone, dominated by every point; named is the
+  // nearest in metric, the last (the constrained optimum, f2 = 9).
+  EXPECT_NE(s.placement.text.find("as a trade-off alone they are dominated by point " +
+                                  std::to_string(s.points.size()) + ":"),
+            std::string::npos)
+      << s.placement.text;
+  EXPECT_EQ(s.placement.point, static_cast<int>(s.points.size()));
   // One rung per point plus the rung-min run; every rung accounted for.
   EXPECT_EQ(s.rungs.size(), 9u);
   long evals = 0;

@@ -121,7 +121,9 @@ struct ParetoPoint {
 struct BaselinePlacement {
   enum class Kind { kInfeasible, kDominated, kNonDominated };
   Kind kind = Kind::kNonDominated;
-  int point = 0;     ///< kDominated: the (1-based) point that dominates it, nearest in metric
+  /// The (1-based) point that dominates it, nearest in metric (kInfeasible: as a trade-off
+  /// alone, the criteria aside), else 0.
+  int point = 0;
   std::string text;  ///< "the baseline is dominated by point 4: same tv_per_s, 3.1x lower objective"
 };
 

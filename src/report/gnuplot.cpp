@@ -94,7 +94,7 @@ std::string Context::Plot(const std::string& name, const std::string& title,
   const std::string tmp = name + ".png.tmp";
   std::ostringstream script;
   script << "# " << title << "\n"
-         << "# Rendered by `dobtc bench`: cd " << Dir() << " && gnuplot " << name << ".gp\n"
+         << "# Rendered by dobtc: cd " << Dir() << " && gnuplot " << name << ".gp\n"
          << "set terminal pngcairo size " << width << "," << height
          << " font 'Sans,9' noenhanced\n"
          << "set output " << GpQuote(tmp) << "\n"

@@ -51,8 +51,12 @@ std::pair<std::string, std::string> FrontPlot(const std::string& dat, const std:
       }
       data << "\n\n";
       const int b = next();
+      // Each series its own point type and dash, so overlapping fronts (sat and tanh often
+      // are) stay apart.
+      constexpr int kPointTypes[] = {7, 5, 13, 11, 15};
       clauses << GpQuote(dat) << " index " << b << " using 1:2 with linespoints lc " << lc
-              << " lw 2 pt 7 ps 1.2 title " << GpQuote(s.label + " front");
+              << " dt " << (i % 4) + 1 << " lw 2 pt " << kPointTypes[i % 5] << " ps 1.2 title "
+              << GpQuote(s.label + " front");
       if (series.size() == 1)
         clauses << ", \\\n     " << GpQuote(dat) << " index " << b
                 << " using 1:2:(sprintf('%d', $0 + 1)) with labels offset 1,0.8 notitle";
@@ -104,7 +108,9 @@ std::string GammaText(const Gains& g) {
 Section ParetoSection(Context& ctx) {
   const bool quick = ctx.Quick();
   const int points = quick ? 3 : 6;
-  const long budget = quick ? 60 : 1400;  // per front: N + 1 equal shares
+  const long budget = quick ? 240 : 1400;  // per front: N + 1 equal shares
+  // Quick: a 2 s horizon (the presets' is 10 s) keeps the nine fronts to a few seconds.
+  const double quick_horizon = 2.0;
   const std::string metric = "tv_per_s";
   // One preset per disturbance family type (constant-like parabolic, ramp, oscillating chirp),
   // one per channel; the sgn and sat presets carry the paper's own gains for each switch, tanh
@@ -130,6 +136,7 @@ Section ParetoSection(Context& ctx) {
                           " points, budget " + std::to_string(budget) + ")");
       Problem p = LoadProblem(ctx.PaperPreset(stems[k] + "-" + (sw == "sgn" ? "sgn" : "sat")));
       p.sim.switch_function = *SwitchFunctionFromString(sw);
+      if (quick) p.sim.T = quick_horizon;
       ParetoOptions o;
       o.metric = metric;
       o.points = points;
@@ -194,7 +201,9 @@ Section ParetoSection(Context& ctx) {
         "the baseline's). The objective is tune's (ITAE + est_rms normalised by the baseline: "
         "the baseline costs 2). Every point is re-simulated and verified feasible; dominated "
         "points are dropped. "
-     << (quick ? "Quick run: tiny budgets, the fronts are rough. " : "")
+     << (quick ? "Quick run: small budgets and a 2 s horizon (not the presets' 10 s), the "
+                 "fronts are rough. "
+               : "")
      << "The paper's gains are dominated by a front point in " << n_dominated << " of "
      << n_fronts << " runs and infeasible under the criteria in " << n_infeasible
      << ". Total " << Fixed(total, 0) << " s. Raw data: `pareto.csv`.\n\n"
