@@ -331,11 +331,15 @@ TEST(ParetoCli, CtrlCStopsAfterTheRunningRungAndWritesTheFront) {
   std::filesystem::remove_all(out);
   const auto r = testing::RunCli("pareto problems/robust/roll.toml --points 4 --budget 100000 --quiet --out " +
                                  out + " & pid=$!; sleep 2; kill -INT $pid; wait $pid");
-  ASSERT_EQ(r.status, 0) << r.output;
+  // Whether 2 s found a feasible point depends on the machine's load: exit 0 with points, 1
+  // without; either way the files are there and the run is marked interrupted.
+  ASSERT_TRUE(r.status == 0 || r.status == 1) << r.output;
   const nlohmann::json j = nlohmann::json::parse(Slurp(out + "/front.json"));
   EXPECT_TRUE(j["interrupted"].get<bool>());
   EXPECT_LT(j["evaluations"].get<long>(), 100000);
-  EXPECT_GE(j["points"].size(), 1u);
+  EXPECT_EQ(r.status == 0, !j["points"].empty()) << r.output;
+  EXPECT_EQ(j["rungs"].size(), 1u) << "no rung starts after Ctrl-C";
+  EXPECT_TRUE(std::filesystem::exists(out + "/front.csv"));
   std::filesystem::remove_all(out);
 }
 

@@ -250,7 +250,7 @@ Command AddParetoCommand(CLI::App& app) {
       "dominated points are dropped, and the baseline gains are placed against the front.\n"
       "Writes DIR/front.json, DIR/front.csv, DIR/point-NN.json (the --gains form) and\n"
       "DIR/front.png (gnuplot), atomically. With --switch, each switching function runs its own\n"
-      "ladder (files in DIR/<switch>/) and DIR/front.png shows every front.\n"
+      "ladder with the whole budget (files in DIR/<switch>/); DIR/front.png shows every front.\n"
       "Exit 0 ok, 1 no feasible point, 2 bad input. Ctrl-C stops and writes what was found.");
   sub->add_option("problem", a->problem, "problem file (TOML, SPEC 8)")->required();
   sub->add_option("--metric", a->metric,

@@ -76,7 +76,7 @@ std::pair<std::string, std::string> FrontPlot(const std::string& dat, const std:
   body << "set title " << GpQuote(title) << "\n"
        << "set xlabel " << GpQuote(metric + " (aggregated over the scenarios)") << "\n"
        << "set ylabel " << GpQuote("objective (tune's cost)") << "\n"
-       << "set grid\nset key outside right top\n";
+       << "set grid\nset key below\n";
   if (lo > 0 && hi > 10 * lo) body << "set logscale x\n";
   if (olo > 0 && ohi > 10 * olo) body << "set logscale y\n";
   if (block == 0)
