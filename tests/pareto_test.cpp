@@ -288,6 +288,24 @@ TEST(ParetoCli, WritesFrontJsonCsvPointsAndPlot) {
   std::filesystem::remove_all(out);
 }
 
+TEST(ParetoCli, RunsOneLadderPerSwitchingFunctionAndPlotsThemTogether) {
+  const std::string out = ::testing::TempDir() + "dobtc-pareto-switch";
+  std::filesystem::remove_all(out);
+  const auto r = testing::RunCli("pareto problems/paper/pitch-ramp-sat.toml --switch sat,tanh "
+                                 "--points 2 --budget 90 --quiet --out " + out);
+  ASSERT_TRUE(r.status == 0 || r.status == 1) << r.output;  // 1: a tiny budget found nothing
+  for (const char* sw : {"sat", "tanh"}) {
+    const nlohmann::json j = nlohmann::json::parse(Slurp(out + "/" + sw + "/front.json"));
+    EXPECT_EQ(j["switch"], sw);
+  }
+  EXPECT_FALSE(std::filesystem::exists(out + "/sgn"));
+  const std::string gp = Slurp(out + "/front.gp");
+  EXPECT_NE(gp.find("'sat baseline"), std::string::npos) << gp;
+  EXPECT_NE(gp.find("'tanh baseline"), std::string::npos) << gp;
+  EXPECT_GT(std::filesystem::file_size(out + "/front.png"), 1000u);
+  std::filesystem::remove_all(out);
+}
+
 TEST(ParetoCli, WithOnePointWritesTunesGains) {
   const std::string a = ::testing::TempDir() + "dobtc-pareto-one", b = ::testing::TempDir() + "dobtc-tune-one";
   std::filesystem::remove_all(a);

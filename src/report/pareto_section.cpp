@@ -142,7 +142,10 @@ Section ParetoSection(Context& ctx) {
       o.points = points;
       o.budget = budget;
       o.seed = 1;
-      o.threads = 2;
+      // One thread: these presets have one scenario, so a second thread only adds OpenMP
+      // hand-offs to each evaluation (measured 2x slower on this 2-core machine under load);
+      // the fronts do not depend on it.
+      o.threads = 1;
       const ParetoSummary s = Pareto(p, o);
       total += s.wall_time;
       ++n_fronts;
@@ -191,7 +194,7 @@ Section ParetoSection(Context& ctx) {
   std::ostringstream md;
   md << "## 6. Pareto fronts: tracking against chattering\n\n"
      << "`dobtc pareto PRESET --metric tv_per_s --points " << points << " --budget " << budget
-     << " --seed 1` on three paper presets (one per channel and disturbance family type), each "
+     << " --seed 1 --threads 1` on three paper presets (one per channel and disturbance family type), each "
         "run three times: with sgn switching (the sgn preset, the paper's sgn gains as the "
         "baseline), sat (the sat preset) and tanh (the sat preset's gains with tanh switching; "
         "the paper has no tanh column). The method is the epsilon-constraint ladder on the tune "
