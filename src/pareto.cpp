@@ -102,12 +102,12 @@ Evaluation MetricLimitedEvaluator::Wrap(Evaluation e) const {
   return e;
 }
 
-Evaluation MetricLimitedEvaluator::Evaluate(const Gains& gains) const {
-  return Wrap(base_.Evaluate(gains));
+Evaluation MetricLimitedEvaluator::Evaluate(const Design& design) const {
+  return Wrap(base_.Evaluate(design));
 }
 
-std::vector<Evaluation> MetricLimitedEvaluator::EvaluateMany(const std::vector<Gains>& gains) const {
-  std::vector<Evaluation> out = base_.EvaluateMany(gains);  // the batch kernel, if base has one
+std::vector<Evaluation> MetricLimitedEvaluator::EvaluateMany(const std::vector<Design>& designs) const {
+  std::vector<Evaluation> out = base_.EvaluateMany(designs);  // the batch kernel, if base has one
   for (Evaluation& e : out) e = Wrap(std::move(e));
   return out;
 }
@@ -212,7 +212,7 @@ ParetoSummary Pareto(const PointEvaluator& evaluator, const SearchSpace01& space
   int run_index = 0;
   // One Tune run of the ladder on `ev`, its progress forwarded with the ladder's totals.
   auto run = [&](const PointEvaluator& ev, const std::string& name, long budget,
-                 std::vector<Gains> starts, const ObjectiveEvaluator* sim) {
+                 std::vector<Design> starts, const ObjectiveEvaluator* sim) {
     ++run_index;
     TuneOptions to;
     to.algorithm = options.algorithm;
@@ -220,7 +220,7 @@ ParetoSummary Pareto(const PointEvaluator& evaluator, const SearchSpace01& space
     to.seed = options.seed + 7919u * static_cast<std::uint64_t>(run_index - 1);
     to.threads = options.threads;
     to.stop = options.stop;
-    to.starts = std::move(starts);
+    to.warm_start = std::move(starts);
     const int rung = run_index;
     const long before = used;
     if (options.progress)
@@ -235,14 +235,14 @@ ParetoSummary Pareto(const PointEvaluator& evaluator, const SearchSpace01& space
         pp.tune = p;
         options.progress(pp);
       };
-    TuneSummary s = Tune(ev, space, to, sim);
+    TuneSummary s = TuneDesign(ev, space, to, sim);
     used += s.evaluations;
     return s;
   };
   auto interrupted = [&] { return options.stop && options.stop->load(); };
 
   struct Candidate {
-    Gains gains;
+    Design design;
     std::size_t rung;  ///< index into out.rungs
   };
   std::vector<Candidate> candidates;
@@ -257,7 +257,7 @@ ParetoSummary Pareto(const PointEvaluator& evaluator, const SearchSpace01& space
     r.metric = AggregateMetric(s.best, options.metric, aggregate);
     r.fate = s.found_feasible ? "candidate" : "no feasible point";
     out.rungs.push_back(r);
-    if (s.found_feasible) candidates.push_back({s.best.gains, out.rungs.size() - 1});
+    if (s.found_feasible) candidates.push_back({s.best.design, out.rungs.size() - 1});
     out.interrupted = out.interrupted || s.interrupted;
   };
 
@@ -271,14 +271,14 @@ ParetoSummary Pareto(const PointEvaluator& evaluator, const SearchSpace01& space
     // Rung min: the smallest feasible metric (Ceres is skipped: its surrogate is tracking).
     const MetricLimitedEvaluator min_ev(evaluator, options.metric, aggregate, kInf,
                                         MetricLimitedEvaluator::Cost::kMetric);
-    const TuneSummary low = run(min_ev, "min " + options.metric, share, {top.best.gains}, nullptr);
+    const TuneSummary low = run(min_ev, "min " + options.metric, share, {top.best.design}, nullptr);
     record("min " + options.metric, kInf, low);
-    const Gains floor_gains = low.found_feasible ? low.best.gains : top.best.gains;
+    const Design floor_design = low.found_feasible ? low.best.design : top.best.design;
     const double m_lo = low.found_feasible ? AggregateMetric(low.best, options.metric, aggregate) : m_hi;
     if (!(m_lo < m_hi * (1.0 - kFlatFraction))) {
       out.rungs.back().fate += " (the metric cannot be lowered: the front is one point)";
     } else {
-      Gains previous = top.best.gains;
+      Design previous = top.best.design;
       for (int i = 1; i < n && !interrupted(); ++i) {
         const double f = static_cast<double>(i) / static_cast<double>(n - 1);
         const double eps = i == n - 1 ? m_lo + kFloorSlack * std::fabs(m_lo)
@@ -287,9 +287,9 @@ ParetoSummary Pareto(const PointEvaluator& evaluator, const SearchSpace01& space
         const std::string name = options.metric + " <= " + Num(eps, 6);
         const MetricLimitedEvaluator ev(evaluator, options.metric, aggregate, eps,
                                         MetricLimitedEvaluator::Cost::kObjective);
-        const TuneSummary s = run(ev, name, share, {previous, floor_gains}, simulation);
+        const TuneSummary s = run(ev, name, share, {previous, floor_design}, simulation);
         record(name, eps, s);
-        if (s.found_feasible) previous = s.best.gains;
+        if (s.found_feasible) previous = s.best.design;
         floor_rung_feasible = i == n - 1 && s.found_feasible;
       }
     }
@@ -304,7 +304,7 @@ ParetoSummary Pareto(const PointEvaluator& evaluator, const SearchSpace01& space
   };
   std::vector<Verified> ok;
   for (const Candidate& c : candidates) {
-    Evaluation e = evaluator.Evaluate(c.gains);
+    Evaluation e = evaluator.Evaluate(c.design);
     ++out.verifications;
     ParetoRung& r = out.rungs[c.rung];
     r.objective = e.cost;

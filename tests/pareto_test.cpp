@@ -25,10 +25,11 @@ namespace {
 // optimum (2.5, 1.5): f1 = 0.5, f2 = 9.
 class TwoParaboloids : public PointEvaluator {
  public:
-  explicit TwoParaboloids(const Gains& baseline) { baseline_ = Evaluate(baseline); }
-  Evaluation Evaluate(const Gains& g) const override {
+  explicit TwoParaboloids(const Gains& baseline) { baseline_ = Evaluate({baseline}); }
+  Evaluation Evaluate(const Design& d) const override {
+    const Gains& g = d.front();
     Evaluation e;
-    e.gains = g;
+    e.design = d;
     const double x = g.delta1, y = g.L;
     e.cost = (x - 3) * (x - 3) + (y - 2) * (y - 2);
     Metrics m;
@@ -89,7 +90,7 @@ TEST(Pareto, RecoversTheKnownFrontOfTwoParaboloids) {
     const ParetoPoint& p = s.points[i];
     SCOPED_TRACE("point " + std::to_string(i + 1));
     EXPECT_TRUE(p.evaluation.feasible);
-    EXPECT_LE(p.evaluation.gains.delta1 + p.evaluation.gains.L, 4.0);
+    EXPECT_LE(p.evaluation.design[0].delta1 + p.evaluation.design[0].L, 4.0);
     // Never below the front (it is the least f1 for its f2), and close to it.
     EXPECT_GE(p.objective, FrontObjective(p.metric) - 1e-12);
     EXPECT_LE(p.objective, FrontObjective(p.metric) + kFrontTolerance);
@@ -149,7 +150,7 @@ TEST(Pareto, GivesTheSameFrontForOneAndTwoThreads) {
   const ParetoSummary b = RunAnalytic(5, 600, 2, At(1, 2));
   ASSERT_EQ(a.points.size(), b.points.size());
   for (std::size_t i = 0; i < a.points.size(); ++i) {
-    EXPECT_EQ(a.points[i].evaluation.gains, b.points[i].evaluation.gains) << i;
+    EXPECT_EQ(a.points[i].evaluation.design, b.points[i].evaluation.design) << i;
     EXPECT_EQ(a.points[i].objective, b.points[i].objective) << i;
   }
 }
@@ -160,8 +161,8 @@ TEST(MetricLimitedEvaluator, AddsTheLimitAndCanScoreByTheMetric) {
                                    MetricLimitedEvaluator::Cost::kObjective);
   ASSERT_EQ(lim.ConstraintNames().size(), 2u);
   EXPECT_EQ(lim.ConstraintNames()[1], "tv_per_s_limit");
-  const Evaluation in = lim.Evaluate(At(1, 0));   // f2 = 1.5 <= 2
-  const Evaluation out = lim.Evaluate(At(1, 1));  // f2 = 2.5 > 2
+  const Evaluation in = lim.Evaluate({At(1, 0)});   // f2 = 1.5 <= 2
+  const Evaluation out = lim.Evaluate({At(1, 1)});  // f2 = 2.5 > 2
   EXPECT_TRUE(in.feasible);
   EXPECT_FALSE(out.feasible);
   EXPECT_DOUBLE_EQ(out.constraints[1], 2.5 / 2.0 - 1.0);
@@ -171,8 +172,8 @@ TEST(MetricLimitedEvaluator, AddsTheLimitAndCanScoreByTheMetric) {
                                          std::numeric_limits<double>::infinity(),
                                          MetricLimitedEvaluator::Cost::kMetric);
   EXPECT_EQ(by_metric.ConstraintNames().size(), 1u);  // no limit at +inf
-  EXPECT_DOUBLE_EQ(by_metric.Evaluate(At(1, 1)).cost, 2.5);
-  EXPECT_TRUE(by_metric.Evaluate(At(1, 1)).feasible);
+  EXPECT_DOUBLE_EQ(by_metric.Evaluate({At(1, 1)}).cost, 2.5);
+  EXPECT_TRUE(by_metric.Evaluate({At(1, 1)}).feasible);
 }
 
 TEST(AggregateMetric, IsTheMeanOrMaxOverScenariosAndInfiniteIfDiverged) {
@@ -223,7 +224,7 @@ TEST(Pareto, WithOnePointIsTuneAtTheUnconstrainedOptimum) {
   const TuneSummary t = Tune(p, to);
   ASSERT_TRUE(t.found_feasible);
   ASSERT_EQ(s.points.size(), 1u);
-  EXPECT_EQ(s.points[0].evaluation.gains, t.best.gains);
+  EXPECT_EQ(s.points[0].evaluation.design, t.best.design);
   EXPECT_EQ(s.points[0].objective, t.best.cost);  // re-simulated: the same bits
   EXPECT_EQ(s.evaluations, t.evaluations);
 }
@@ -242,9 +243,9 @@ TEST(Pareto, PresetFrontIsFeasibleWhenResimulatedAndThreadIndependent) {
   ASSERT_EQ(a.points.size(), b.points.size());
   const ObjectiveEvaluator check(p, 2);
   for (std::size_t i = 0; i < a.points.size(); ++i) {
-    EXPECT_EQ(a.points[i].evaluation.gains, b.points[i].evaluation.gains) << i;
+    EXPECT_EQ(a.points[i].evaluation.design, b.points[i].evaluation.design) << i;
     EXPECT_EQ(a.points[i].metric, b.points[i].metric) << i;
-    const Evaluation e = check.Evaluate(a.points[i].evaluation.gains);
+    const Evaluation e = check.Evaluate(a.points[i].evaluation.design);
     EXPECT_TRUE(e.feasible) << i;
     EXPECT_EQ(e.cost, a.points[i].objective) << i;
     EXPECT_EQ(AggregateMetric(e, "tv_per_s", Aggregate::kMean), a.points[i].metric) << i;

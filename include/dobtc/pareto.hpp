@@ -12,7 +12,7 @@
 ///              its metric m_hi is the upper end of the front;
 ///   rung min   Tune minimising the metric itself under the same constraints, from rung 0's
 ///              gains; its metric m_lo is the lower end;
-///   rung i     i = 1..N-1: Tune of the objective with the extra limit metric <= eps_i,
+///   rung i     i = 1..N-1: TuneDesign of the objective with the extra limit metric <= eps_i,
 ///              eps_i = m_hi (m_lo / m_hi)^(i / (N-1)) (geometric; linear if m_lo <= 0), so
 ///              eps_{N-1} = m_lo (1 + 1e-9); warm-started from rung i-1's gains and the rung-min gains
 ///              (feasible for every rung).
@@ -57,8 +57,9 @@ class MetricLimitedEvaluator : public PointEvaluator {
   enum class Cost { kObjective, kMetric };
   MetricLimitedEvaluator(const PointEvaluator& base, std::string metric, Aggregate aggregate,
                          double epsilon, Cost cost);
-  Evaluation Evaluate(const Gains& gains) const override;
-  std::vector<Evaluation> EvaluateMany(const std::vector<Gains>& gains) const override;
+  Evaluation Evaluate(const Design& design) const override;
+  std::vector<Evaluation> EvaluateMany(const std::vector<Design>& designs) const override;
+  int LanesPerEvaluation() const override { return base_.LanesPerEvaluation(); }
   const std::vector<std::string>& ConstraintNames() const override { return names_; }
   const Evaluation& Baseline() const override { return baseline_; }
 
@@ -109,7 +110,7 @@ struct ParetoRung {
   std::string fate;            ///< "point 3", "dominated by point 2", "infeasible", ...
 };
 
-/// A point of the front, re-simulated (`evaluation` holds the fresh metrics).
+/// A point of the front, re-simulated (`evaluation` holds its design and fresh metrics).
 struct ParetoPoint {
   Evaluation evaluation;
   double objective = 0;  ///< tune's cost
@@ -143,13 +144,14 @@ struct ParetoSummary {
   std::string termination;
 };
 
-/// Runs the ladder on any evaluator (`simulation` as for Tune: the Ceres stage needs it).
+/// Runs the ladder on any evaluator and design space (`simulation` as for TuneDesign: the
+/// Ceres stage needs it).
 /// The metric is read from Evaluation::metrics, aggregated by `aggregate`. Throws InputError
 /// for bad options (naming --points, --budget).
 ParetoSummary Pareto(const PointEvaluator& evaluator, const SearchSpace01& space,
                      Aggregate aggregate, const ParetoOptions& options,
                      const ObjectiveEvaluator* simulation = nullptr);
-/// The ladder on a problem: one ObjectiveEvaluator for every rung.
+/// The ladder on a channel problem: one ObjectiveEvaluator for every rung.
 ParetoSummary Pareto(const Problem& problem, const ParetoOptions& options);
 
 /// The baseline against `points` (sorted by metric): infeasible, dominated (by the dominating

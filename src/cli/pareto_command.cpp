@@ -72,7 +72,7 @@ std::string FrontCsv(const ParetoSummary& s) {
   auto row = [&](const std::string& label, double objective, double metric, const Evaluation& e) {
     out += label + "," + num(objective) + "," + num(metric);
     for (const std::string& m : Metrics::Names()) out += "," + num(AggregateMetric(e, m, s.aggregate));
-    const Gains& g = e.gains;
+    const Gains& g = e.design.front();  // a channel problem: one entry
     out += "," + num(g.delta1) + "," + num(g.delta2) + "," + num(g.K) + "," + num(g.L) + "," +
            GammaText(g) + "\n";
   };
@@ -92,13 +92,13 @@ void WriteFront(const std::string& dir, const Problem& p, const ParetoSummary& s
   j["switch"] = std::string(ToString(p.sim.switch_function));
   j["aggregate"] = std::string(ToString(s.aggregate));
   j["objective_units"] = "tune's cost (the problem's [objective])";
-  nlohmann::ordered_json b = PointJson(s.baseline.cost, s.baseline_metric, s.baseline.gains);
+  nlohmann::ordered_json b = PointJson(s.baseline.cost, s.baseline_metric, s.baseline.design.front());
   b["feasible"] = s.baseline.feasible;
   b["placement"] = s.placement.text;
   j["baseline"] = b;
   j["points"] = nlohmann::ordered_json::array();
   for (const ParetoPoint& q : s.points) {
-    nlohmann::ordered_json pj = PointJson(q.objective, q.metric, q.evaluation.gains);
+    nlohmann::ordered_json pj = PointJson(q.objective, q.metric, q.evaluation.design.front());
     pj["rung"] = q.rung;
     j["points"].push_back(pj);
   }
@@ -126,7 +126,7 @@ void WriteFront(const std::string& dir, const Problem& p, const ParetoSummary& s
   for (std::size_t i = 0; i < s.points.size(); ++i) {
     char name[48];
     std::snprintf(name, sizeof name, "/point-%02u.json", static_cast<unsigned>(i + 1) % 1000u);
-    WriteOutput(dir + name, GainsToOrderedJson(s.points[i].evaluation.gains).dump(2) + "\n");
+    WriteOutput(dir + name, GainsToOrderedJson(s.points[i].evaluation.design.front()).dump(2) + "\n");
   }
 }
 

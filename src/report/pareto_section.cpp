@@ -159,14 +159,14 @@ Section ParetoSection(Context& ctx) {
       }
       table.Add({stems[k], sw, std::to_string(s.points.size()), mrange, orange,
                  std::to_string(s.evaluations), Fixed(s.wall_time, 1), s.placement.text});
+      const Gains& base = s.baseline.design.front();
       raw.Add({stems[k], sw, "baseline", Fmt(s.baseline.cost, 10), Fmt(s.baseline_metric, 10),
-               s.baseline.feasible ? "1" : "0", Fmt(s.baseline.gains.delta1, 10),
-               Fmt(s.baseline.gains.delta2, 10), Fmt(s.baseline.gains.K, 10),
-               Fmt(s.baseline.gains.L, 10), GammaText(s.baseline.gains)});
+               s.baseline.feasible ? "1" : "0", Fmt(base.delta1, 10), Fmt(base.delta2, 10),
+               Fmt(base.K, 10), Fmt(base.L, 10), GammaText(base)});
       Json fj = Json::array();
       for (std::size_t i = 0; i < s.points.size(); ++i) {
         const ParetoPoint& q = s.points[i];
-        const Gains& g = q.evaluation.gains;
+        const Gains& g = q.evaluation.design.front();
         raw.Add({stems[k], sw, std::to_string(i + 1), Fmt(q.objective, 10), Fmt(q.metric, 10), "1",
                  Fmt(g.delta1, 10), Fmt(g.delta2, 10), Fmt(g.K, 10), Fmt(g.L, 10), GammaText(g)});
         fj.push_back({{"objective", Num(q.objective)}, {"metric", Num(q.metric)}});
