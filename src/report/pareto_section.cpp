@@ -171,7 +171,11 @@ Section ParetoSection(Context& ctx) {
                  Fmt(g.delta1, 10), Fmt(g.delta2, 10), Fmt(g.K, 10), Fmt(g.L, 10), GammaText(g)});
         fj.push_back({{"objective", Num(q.objective)}, {"metric", Num(q.metric)}});
       }
+      Json rj = Json::array();
+      for (const ParetoRung& r : s.rungs)
+        rj.push_back({{"rung", r.name}, {"evaluations", r.evaluations}, {"fate", r.fate}});
       hj[sw] = {{"points", fj},
+                {"rungs", rj},
                 {"baseline", {{"objective", Num(s.baseline.cost)},
                               {"metric", Num(s.baseline_metric)},
                               {"feasible", s.baseline.feasible}}},
