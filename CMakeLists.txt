@@ -78,6 +78,7 @@ add_library(dobtc_tune
   src/tune/search_space.cpp
   src/tune/objective.cpp
   src/tune/tuner.cpp
+  src/tune/pareto.cpp
   src/tune/nlopt_driver.cpp
   src/tune/gather_scatter.cpp
   src/tune/ceres_refine.cpp
@@ -96,6 +97,7 @@ add_library(dobtc_report
   src/report/reproduction_section.cpp
   src/report/tuning_section.cpp
   src/report/algorithms_section.cpp
+  src/report/pareto_section.cpp
   src/report/machine_section.cpp
 )
 # The benchmark report's machine section prints how the library was built (dobtc bench).
@@ -117,6 +119,7 @@ add_executable(dobtc_cli
   src/cli/tables.cpp
   src/cli/check_command.cpp
   src/cli/tune_command.cpp
+  src/cli/pareto_command.cpp
   src/cli/bench_command.cpp
 )
 set_target_properties(dobtc_cli PROPERTIES OUTPUT_NAME dobtc)
