@@ -1,67 +1,64 @@
 #pragma once
 /// \file closed_loop.hpp
 /// The sampled-data closed loop (SPEC 5), written once for every scalar type: double (scalar
-/// rollouts), Pack<N> (the batch kernel) and ceres::Jet (autodiff through a rollout).
+/// rollouts), Pack<N> (the batch kernels) and ceres::Jet (autodiff through a rollout), and for
+/// every system: the decoupled channel (channel_system.hpp) and the vehicle
+/// (vehicle_system.hpp, SPEC 10).
 ///
-/// At each t_k = k h: read x_k; observer g0_k, g_j, dhat_k (eq. 4-5); control U_k (eq. 14);
-/// hand the sample to the sink; then z_{k+1} by forward Euler and x_{k+1} by one RK4 step with
-/// U_k held. The sink (metrics.hpp, a trajectory recorder, a residual writer) decides what is
-/// kept; it returns false to stop early. Nothing here allocates.
+/// At each t_k = k h: read x_k; the system's observers and control laws give U_k (and what
+/// the plant holds over the step); hand the sample to the sink; then the observers advance
+/// (z_{k+1} by forward Euler) and x_{k+1} is one RK4 step (plant.hpp) with the command held.
+/// The sink (metrics.hpp, a trajectory recorder, a residual writer) decides what is kept; it
+/// returns false to stop early. Nothing here allocates.
+///
+/// A System provides (all inline, nothing allocating):
+///   using State = StateVector<T, n>;  using Dist;  using Sample;
+///   long Steps() const;  double StepSize() const;
+///   Dist Disturbance(double t) const;                 every channel's d(t)
+///   State Initial();                                  x(0), and resets the observers
+///   Command Control(long k, double t, const State&);  the model's a(x_k), b(x_k), dhat_k, U_k
+///   Sample MakeSample(k, t, x, command, d_now) const; what the sink sees
+///   void Advance(const State&, const Command&, double h);   observers' z_{k+1}
+///   State Derivative(const State&, const Command&, const Dist&, bool at_sample) const;
+///                                                     the plant at an RK4 stage (plant.hpp)
 
-#include "dobtc/disturbance.hpp"
-#include "dobtc/gains.hpp"
-#include "dobtc/observer.hpp"
+#include "dobtc/channel_system.hpp"
 #include "dobtc/plant.hpp"
-#include "dobtc/simulation.hpp"
 
 namespace dobtc {
 
-/// What the loop computed at step k. T: state/gain type; D: disturbance value type.
-template <typename T, typename D>
-struct StepSample {
-  long k;
-  double t;
-  ReferenceSample r;
-  T xa, xb, U, dhat, zeta;
-  D d;  ///< d(t_k)
-};
-
-/// Runs N = sim.Steps() steps from x(0) = 0. `q` is the observer order (Gamma_0..Gamma_q);
-/// `ring` holds q * sim.Rule().RingSize() entries of T (simpson-window only, else may be null).
-/// Returns the number of steps run. `Observer` is the paper's observer; benchmarks swap in one
-/// with another integral (e.g. a naive re-summing Simpson) to run through this same loop.
-template <typename T, typename D, typename Sink, typename Observer = DisturbanceObserver<T>>
-DOBTC_INLINE long RunClosedLoop(const LoopSetup& setup, const GainsT<T>& gains, int q,
-                                const DisturbanceCoefficients<D>& dist, T* ring, Sink& sink) {
-  // Copies, not references: the sink's stores (doubles) could otherwise alias them, and the
-  // compiler would reload every constant after each store.
-  const ChannelModel m = setup.model;
-  const Reference reference = setup.reference;
-  const double h = setup.sim.h;
-  const long N = setup.sim.Steps();
-  const QuadratureRule rule = setup.sim.Rule();
-  const SwitchRule sw = setup.sim.Switch();
-  const T eta = gains.delta1 * m.F11 + gains.delta2 * m.F21;  // eq. (14)
-
-  T xa(0.0), xb(0.0);
-  Observer observer;
-  observer.Reset(m, xa, xb, q, rule, ring);
-  D d_now = dist(0.0);
+/// Runs sys.Steps() steps from sys.Initial(). Returns the number of steps run.
+template <typename System, typename Sink>
+DOBTC_INLINE long RunClosedLoop(System& sys, Sink& sink) {
+  using State = typename System::State;
+  using Dist = typename System::Dist;
+  const double h = sys.StepSize();
+  const long N = sys.Steps();
+  State x = sys.Initial();
+  Dist d_now = sys.Disturbance(0.0);
   long k = 0;
   for (; k < N; ++k) {
     const double t = static_cast<double>(k) * h;
     const double t_next = static_cast<double>(k + 1) * h;  // the stage time t_k + h
-    const ReferenceSample r = reference(t);
-    const T dhat = observer.Estimate(m, xa, xb, gains, q, rule, k);
-    const ControlOutput<T> u = SlidingModeControl(m, xa, xb, r, dhat, gains, eta, sw);
-    const D d_mid = dist(t + h / 2.0);
-    const D d_next = dist(t_next);
-    if (!sink(StepSample<T, D>{k, t, r, xa, xb, u.U, dhat, u.zeta, d_now})) break;
-    observer.Advance(m, xb, u.U, dhat, h);
-    PlantStepRK4(m, xa, xb, u.U, d_now, d_mid, d_next, h);
+    const auto command = sys.Control(k, t, x);
+    const Dist d_mid = sys.Disturbance(t + h / 2.0);
+    const Dist d_next = sys.Disturbance(t_next);
+    if (!sink(sys.MakeSample(k, t, x, command, d_now))) break;
+    sys.Advance(x, command, h);
+    PlantStepRK4(sys, x, command, d_now, d_mid, d_next, h);
     d_now = d_next;
   }
   return k;
+}
+
+/// The decoupled channel: N = setup.sim.Steps() steps from x(0) = 0. `q` is the observer order
+/// (Gamma_0..Gamma_q); `ring` holds q * sim.Rule().RingSize() entries of T (simpson-window only,
+/// else may be null). Returns the number of steps run.
+template <typename T, typename D, typename Sink, typename Observer = DisturbanceObserver<T>>
+DOBTC_INLINE long RunClosedLoop(const LoopSetup& setup, const GainsT<T>& gains, int q,
+                                const DisturbanceCoefficients<D>& dist, T* ring, Sink& sink) {
+  ChannelSystem<T, D, Observer> system(setup, gains, q, dist, ring);
+  return RunClosedLoop(system, sink);
 }
 
 }  // namespace dobtc

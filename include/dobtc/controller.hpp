@@ -39,18 +39,28 @@ struct ControlOutput {
   T zeta;  ///< sliding variable
 };
 
-/// eq. (14)/(31)/(38)/(46).
+/// eq. (14)/(31)/(38)/(46) with the model's a(x), b(x) given: the vehicle (SPEC 10), where the
+/// coupling terms and cos x1 cos x3 are those of the sample X_k. A, B: double or T.
+template <typename T, typename A, typename B>
+DOBTC_INLINE ControlOutput<T> SlidingModeControl(const A& a, const B& b, const T& xa,
+                                                const T& xb, const ReferenceSample& r,
+                                                const T& dhat, const GainsT<T>& g, const T& eta,
+                                                const SwitchRule& rule) {
+  const T xi1 = xa - r.r;
+  const T xi2 = xb - r.rd;
+  const T zeta = g.delta1 * xi1 + g.delta2 * xi2;
+  const T bracket = g.delta1 * xi2 + g.delta2 * (a - r.rdd) + eta * dhat + g.K * zeta +
+                    g.L * Switching(zeta, rule);
+  return {-bracket / (b * g.delta2), zeta};
+}
+
+/// eq. (14)/(31)/(38)/(46) on a decoupled channel (a, b constants of the model).
 template <typename T>
 DOBTC_INLINE ControlOutput<T> SlidingModeControl(const ChannelModel& m, const T& xa, const T& xb,
                                                 const ReferenceSample& r, const T& dhat,
                                                 const GainsT<T>& g, const T& eta,
                                                 const SwitchRule& rule) {
-  const T xi1 = xa - r.r;
-  const T xi2 = xb - r.rd;
-  const T zeta = g.delta1 * xi1 + g.delta2 * xi2;
-  const T bracket = g.delta1 * xi2 + g.delta2 * (m.a - r.rdd) + eta * dhat + g.K * zeta +
-                    g.L * Switching(zeta, rule);
-  return {-bracket / (m.b * g.delta2), zeta};
+  return SlidingModeControl(m.a, m.b, xa, xb, r, dhat, g, eta, rule);
 }
 
 }  // namespace dobtc

@@ -55,23 +55,7 @@ class MetricsAccumulator {
 
   template <typename D>
   DOBTC_INLINE bool operator()(const StepSample<T, D>& s) {
-    const T e = s.xa - s.r.r;
-    const T ae = Abs(e);
-    ise_ += e * e * h_;
-    iae_ += ae * h_;
-    itae_ += s.t * ae * h_;
-    const T de = s.dhat - s.d;
-    est2_ += de * de * h_;
-    effort_ += s.U * s.U * h_;
-    umax_ = Max(umax_, Abs(s.U));
-    xamax_ = Max(xamax_, Abs(s.xa));
-    if (s.k >= 1) {
-      tv_ += Abs(s.U - u_prev_);
-      crossings_ += Abs(Sign(s.zeta) - Sign(zeta_prev_)) * 0.5;
-    }
-    u_prev_ = s.U;
-    zeta_prev_ = s.zeta;
-    if (s.k >= ss_from_) ss_ += ae;
+    Accumulate(s);
     // Divergence: |xa| > bound or any non-finite value (NaN fails every comparison). Written
     // branch-free over the lanes so that it vectorises; the all-dead test runs every 256 steps.
     constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -89,18 +73,49 @@ class MetricsAccumulator {
     return !all_dead;
   }
 
+  /// The sums of SPEC 6 only, without the divergence bookkeeping (the vehicle's accumulator
+  /// keeps one divergence for its four channels).
+  template <typename D>
+  DOBTC_INLINE void Accumulate(const StepSample<T, D>& s) {
+    const T e = s.xa - s.r.r;
+    const T ae = Abs(e);
+    ise_ += e * e * h_;
+    iae_ += ae * h_;
+    itae_ += s.t * ae * h_;
+    const T de = s.dhat - s.d;
+    est2_ += de * de * h_;
+    effort_ += s.U * s.U * h_;
+    umax_ = Max(umax_, Abs(s.U));
+    xamax_ = Max(xamax_, Abs(s.xa));
+    if (s.k >= 1) {
+      tv_ += Abs(s.U - u_prev_);
+      crossings_ += Abs(Sign(s.zeta) - Sign(zeta_prev_)) * 0.5;
+    }
+    u_prev_ = s.U;
+    zeta_prev_ = s.zeta;
+    if (s.k >= ss_from_) ss_ += ae;
+  }
+
   /// The metrics of lane i.
   Metrics Result(int i) const {
-    Metrics m;
     const double dk = Lanes::Get(diverged_step_, i);
-    if (dk >= 0.0) {
-      constexpr double kInf = std::numeric_limits<double>::infinity();
-      m.ISE = m.IAE = m.ITAE = m.est_rms = m.effort = m.u_max = m.tv_per_s = m.ss_err =
-          m.zeta_crossings = m.xa_max_abs = kInf;
-      m.diverged = true;
-      m.diverged_at = dk * h_;
-      return m;
-    }
+    return dk >= 0.0 ? Diverged(dk * h_) : Sums(i);
+  }
+
+  /// What a diverged rollout reports: every metric +inf (SPEC 6).
+  static Metrics Diverged(double at) {
+    Metrics m;
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    m.ISE = m.IAE = m.ITAE = m.est_rms = m.effort = m.u_max = m.tv_per_s = m.ss_err =
+        m.zeta_crossings = m.xa_max_abs = kInf;
+    m.diverged = true;
+    m.diverged_at = at;
+    return m;
+  }
+
+  /// The metrics of lane i from the sums, whatever the divergence bookkeeping says.
+  Metrics Sums(int i) const {
+    Metrics m;
     m.ISE = Lanes::Get(ise_, i);
     m.IAE = Lanes::Get(iae_, i);
     m.ITAE = Lanes::Get(itae_, i);

@@ -42,7 +42,14 @@ struct DisturbanceObserver {
   /// z_{k+1} = z_k + h (F+ f(x_k, U_k) + dhat_k)  (forward Euler, SPEC 5).
   DOBTC_INLINE void Advance(const ChannelModel& m, const T& xb, const T& U, const T& dhat,
                             double h) {
-    z = z + h * (m.Fp1 * xb + m.Fp2 * (m.a + m.b * U) + dhat);
+    Advance(m, m.a, m.b, xb, U, dhat, h);
+  }
+  /// The same with the model's a(x_k), b(x_k) given (the vehicle, where they depend on x_k);
+  /// m gives F+ only. A, B: double or T.
+  template <typename A, typename B>
+  DOBTC_INLINE void Advance(const ChannelModel& m, const A& a, const B& b, const T& xb,
+                            const T& U, const T& dhat, double h) {
+    z = z + h * (m.Fp1 * xb + m.Fp2 * (a + b * U) + dhat);
   }
 };
 

@@ -1,0 +1,113 @@
+#pragma once
+/// \file channel_system.hpp
+/// The decoupled channel of the paper (SPEC 1-5: one channel, the other channels' states at 0,
+/// Omega_r = 0) as a system of the closed loop (closed_loop.hpp). State (xa, xb); the
+/// observer (eq. 4-5) and the sliding-mode law (eq. 14/31/38/46) with the channel's constant
+/// a, b; plant xa' = xb + F11 d, xb' = a + b U + F21 d. The sink sees a StepSample per step.
+
+#include "dobtc/controller.hpp"
+#include "dobtc/disturbance.hpp"
+#include "dobtc/gains.hpp"
+#include "dobtc/observer.hpp"
+#include "dobtc/plant.hpp"
+#include "dobtc/simulation.hpp"
+
+namespace dobtc {
+
+/// What the loop computed at step k. T: state/gain type; D: disturbance value type.
+template <typename T, typename D>
+struct StepSample {
+  long k;
+  double t;
+  ReferenceSample r;
+  T xa, xb, U, dhat, zeta;
+  D d;  ///< d(t_k)
+};
+
+/// One decoupled channel. `Observer` is the paper's observer; benchmarks swap in one with
+/// another integral (e.g. a naive re-summing Simpson).
+template <typename T, typename D, typename Observer = DisturbanceObserver<T>>
+class ChannelSystem {
+ public:
+  using State = StateVector<T, 2>;  ///< (xa, xb)
+  using Dist = D;
+  using Sample = StepSample<T, D>;
+  struct Command {
+    ReferenceSample r;
+    T dhat, U, zeta;
+  };
+
+  /// `gains` and `dist` must outlive the system; `ring` as RunClosedLoop's.
+  DOBTC_INLINE ChannelSystem(const LoopSetup& setup, const GainsT<T>& gains, int q,
+                             const DisturbanceCoefficients<D>& dist, T* ring)
+      : m_(setup.model),
+        reference_(setup.reference),
+        h_(setup.sim.h),
+        N_(setup.sim.Steps()),
+        rule_(setup.sim.Rule()),
+        sw_(setup.sim.Switch()),
+        gains_(gains),
+        dist_(dist),
+        q_(q),
+        ring_(ring),
+        eta_(gains.delta1 * m_.F11 + gains.delta2 * m_.F21) {}  // eq. (14)
+
+  DOBTC_INLINE long Steps() const { return N_; }
+  DOBTC_INLINE double StepSize() const { return h_; }
+  DOBTC_INLINE D Disturbance(double t) const { return dist_(t); }
+
+  /// x(0) = 0; z(0) = F+ x(0).
+  DOBTC_INLINE State Initial() {
+    State x;
+    x[0] = T(0.0);
+    x[1] = T(0.0);
+    observer_.Reset(m_, x[0], x[1], q_, rule_, ring_);
+    return x;
+  }
+
+  /// dhat_k (eq. 4-5) and U_k (eq. 14) from the sample x_k.
+  DOBTC_INLINE Command Control(long k, double t, const State& x) {
+    const ReferenceSample r = reference_(t);
+    const T dhat = observer_.Estimate(m_, x[0], x[1], gains_, q_, rule_, k);
+    const ControlOutput<T> u = SlidingModeControl(m_, x[0], x[1], r, dhat, gains_, eta_, sw_);
+    return {r, dhat, u.U, u.zeta};
+  }
+
+  DOBTC_INLINE Sample MakeSample(long k, double t, const State& x, const Command& c,
+                                 const D& d) const {
+    return Sample{k, t, c.r, x[0], x[1], c.U, c.dhat, c.zeta, d};
+  }
+
+  /// z_{k+1} = z_k + h (F+ f(x_k, U_k) + dhat_k).
+  DOBTC_INLINE void Advance(const State& x, const Command& c, double h) {
+    observer_.Advance(m_, x[1], c.U, c.dhat, h);
+  }
+
+  /// eq. (11)/(27)/(34)/(42): xa' = xb + F11 d, xb' = a + b U + F21 d.
+  DOBTC_INLINE State Derivative(const State& x, const Command& c, const D& d,
+                                bool /*at_sample*/) const {
+    const T f = m_.a + m_.b * c.U;
+    State dx;
+    dx[0] = x[1] + m_.F11 * d;
+    dx[1] = f + m_.F21 * d;
+    return dx;
+  }
+
+ private:
+  // Copies, not references: the sink's stores (doubles) could otherwise alias them, and the
+  // compiler would reload every constant after each store.
+  const ChannelModel m_;
+  const Reference reference_;
+  const double h_;
+  const long N_;
+  const QuadratureRule rule_;
+  const SwitchRule sw_;
+  const GainsT<T>& gains_;
+  const DisturbanceCoefficients<D>& dist_;
+  const int q_;
+  T* const ring_;
+  const T eta_;
+  Observer observer_;
+};
+
+}  // namespace dobtc
