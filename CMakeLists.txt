@@ -51,6 +51,9 @@ add_library(dobtc
   src/problem.cpp
   src/rollout.cpp
   src/batch.cpp
+  src/vehicle_system.cpp
+  src/vehicle_rollout.cpp
+  src/vehicle_batch.cpp
   src/stability.cpp
   src/search_space.cpp
   src/objective.cpp
@@ -66,6 +69,9 @@ add_library(dobtc
   src/report/algorithms_section.cpp
   src/report/machine_section.cpp
 )
+# The vehicle batch kernel's lane-wise sqrt (rotor speeds) vectorises only without errno;
+# sqrt is correctly rounded either way, so this changes no number.
+set_source_files_properties(src/vehicle_batch.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 # The benchmark report's machine section prints how the library was built (dobtc bench).
 string(TOUPPER "${CMAKE_BUILD_TYPE}" DOBTC_BUILD_TYPE_UPPER)
 set_source_files_properties(src/report/machine_section.cpp PROPERTIES COMPILE_DEFINITIONS

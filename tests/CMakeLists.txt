@@ -12,9 +12,12 @@ set(DOBTC_TEST_SOURCES
   problem_test.cpp
   stability_test.cpp
   tuner_test.cpp
+  vehicle_kernel_test.cpp
 )
 add_executable(dobtc_tests ${DOBTC_TEST_SOURCES})
-target_link_libraries(dobtc_tests PRIVATE dobtc Ceres::ceres GTest::gtest_main dobtc_warnings)
+# toml++: tests/support/vehicle_case.hpp reads the reference cases' TOML text.
+target_link_libraries(dobtc_tests PRIVATE dobtc Ceres::ceres GTest::gtest_main dobtc_warnings
+  tomlplusplus::tomlplusplus)
 # Tests reach the tuner's internal stages (src/internal) to run them on analytic problems.
 target_include_directories(dobtc_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(dobtc_tests PRIVATE

@@ -35,6 +35,38 @@ template <typename T, int N>
 inline ceres::Jet<T, N> Max(const ceres::Jet<T, N>& a, const ceres::Jet<T, N>& b) {
   return a.a > b.a ? a : b;
 }
+/// cos with the value of dobtc::Cos (so that a Jet rollout's values equal the double rollout's).
+template <int N>
+inline ceres::Jet<double, N> Cos(const ceres::Jet<double, N>& x) {
+  return ceres::Jet<double, N>(dobtc::Cos(x.a), -dobtc::Sin(x.a) * x.v);
+}
+template <int N>
+inline ceres::Jet<double, N> CosDirect(const ceres::Jet<double, N>& x) {
+  return Cos(x);  // no shortcut for Jets: the same value (CosDirect = Cos where it applies)
+}
+template <int N>
+inline bool BothBelow(const ceres::Jet<double, N>& a, const ceres::Jet<double, N>& b,
+                      double bound) {
+  return dobtc::BothBelow(a.a, b.a, bound);
+}
+/// sqrt; at 0 (a rotor clipped to rest) the derivative is taken as 0, not 1/0.
+template <int N>
+inline ceres::Jet<double, N> Sqrt(const ceres::Jet<double, N>& x) {
+  if (!(x.a > 0.0)) return ceres::Jet<double, N>(std::sqrt(x.a));
+  return ceres::sqrt(x);
+}
+/// Clip to [lo, hi]: a clipped value is a constant (zero derivative).
+template <int N>
+inline ceres::Jet<double, N> Clip(const ceres::Jet<double, N>& x, double lo, double hi) {
+  if (x.a < lo) return ceres::Jet<double, N>(lo);
+  if (x.a > hi) return ceres::Jet<double, N>(hi);
+  return x;
+}
+template <int N>
+inline ceres::Jet<double, N> OutsideIndicator(const ceres::Jet<double, N>& x, double lo,
+                                              double hi) {
+  return ceres::Jet<double, N>(dobtc::OutsideIndicator(x.a, lo, hi));
+}
 template <typename T, int N>
 inline double Value(const ceres::Jet<T, N>& x) {
   return x.a;

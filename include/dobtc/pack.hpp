@@ -104,6 +104,51 @@ DOBTC_INLINE Pack<N> Sin(const Pack<N>& a) {
   return Pack<N>::Of(quadrant == 0 ? s : (quadrant == 1 ? c : (quadrant == 2 ? -s : -c)));
 }
 
+/// The same operations as Cos(double) (scalar.hpp), lane-wise and vectorised.
+template <int N>
+DOBTC_INLINE Pack<N> Cos(const Pack<N>& a) {
+  using Vec = typename Pack<N>::Vec;
+  using IVec = typename Pack<N>::IVec;
+  Vec n, s, c;
+  sin_detail::Reduce(a.v, &n, &s, &c);
+  const IVec quadrant = __builtin_convertvector(n, IVec) & 3;
+  return Pack<N>::Of(quadrant == 0 ? c : (quadrant == 1 ? -s : (quadrant == 2 ? -c : s)));
+}
+/// CosDirect (scalar.hpp) lane-wise: valid where every lane has |x| < kCosDirectBound.
+template <int N>
+DOBTC_INLINE Pack<N> CosDirect(const Pack<N>& a) {
+  return Pack<N>::Of(sin_detail::CosKernel(a.v * a.v));
+}
+/// Whether every lane of |a| and |b| is below `bound` (a uniform branch for the whole pack).
+template <int N>
+DOBTC_INLINE bool BothBelow(const Pack<N>& a, const Pack<N>& b, double bound) {
+  using IVec = typename Pack<N>::IVec;
+  const IVec in = (Abs(a).v < bound) & (Abs(b).v < bound);
+  long long all = -1;
+  for (int i = 0; i < N; ++i) all &= in[i];
+  return all != 0;
+}
+/// Lane-wise IEEE sqrt (correctly rounded: the same bits as std::sqrt). Vectorised where the
+/// translation unit is built with -fno-math-errno (the batch kernels), else one call per lane.
+template <int N>
+DOBTC_INLINE Pack<N> Sqrt(const Pack<N>& a) {
+  Pack<N> r;
+  for (int i = 0; i < N; ++i) r[i] = __builtin_sqrt(a[i]);
+  return r;
+}
+template <int N>
+DOBTC_INLINE Pack<N> Clip(const Pack<N>& a, double lo, double hi) {
+  using Vec = typename Pack<N>::Vec;
+  const Vec l = Vec{} + lo, u = Vec{} + hi;
+  return Pack<N>::Of(a.v < lo ? l : (a.v > hi ? u : a.v));
+}
+template <int N>
+DOBTC_INLINE Pack<N> OutsideIndicator(const Pack<N>& a, double lo, double hi) {
+  using Vec = typename Pack<N>::Vec;
+  const Vec one = Vec{} + 1.0, zero = Vec{};
+  return Pack<N>::Of(((a.v < lo) | (a.v > hi)) ? one : zero);
+}
+
 }  // namespace dobtc
 
 namespace dobtc {

@@ -25,7 +25,28 @@ DOBTC_INLINE double Tanh(double x) { return std::tanh(x); }
 /// 1 ulp of std::sin for the |x| < 1e5 the chirp needs, and written with plain arithmetic so
 /// that Pack<N> (pack.hpp) evaluates exactly the same operations lane by lane, vectorised.
 DOBTC_INLINE double Sin(double x);
+/// cos(x) from the same reduction and kernels as Sin (vehicle: cos x1 cos x3 of eq. 1).
+DOBTC_INLINE double Cos(double x);
+/// Cos(x) for |x| < kCosDirectBound only, where the reduction is the identity (n = 0, r = x
+/// exactly): the cosine kernel alone, the same bits as Cos(x), about half the work.
+DOBTC_INLINE double CosDirect(double x);
+/// |x| below which CosDirect is Cos: round(x 2/pi) = 0 for |x| < pi/4 = 0.785..., with margin.
+constexpr double kCosDirectBound = 0.78;
+/// Whether |a| and |b| are below `bound` (every lane of a pack; the value of a Jet).
+DOBTC_INLINE bool BothBelow(double a, double b, double bound) {
+  return (std::fabs(a) < bound) & (std::fabs(b) < bound);
+}
 DOBTC_INLINE double Max(double a, double b) { return a > b ? a : b; }
+/// sqrt(x), correctly rounded (IEEE), so every scalar type gives the same bits.
+DOBTC_INLINE double Sqrt(double x) { return std::sqrt(x); }
+/// x clipped to [lo, hi] (NaN stays NaN, so divergence still sees it).
+DOBTC_INLINE double Clip(double x, double lo, double hi) {
+  return x < lo ? lo : (x > hi ? hi : x);
+}
+/// 1 if Clip(x, lo, hi) changes x (x < lo or x > hi), else 0.
+DOBTC_INLINE double OutsideIndicator(double x, double lo, double hi) {
+  return (x < lo) | (x > hi) ? 1.0 : 0.0;
+}
 /// The plain double value of a scalar (the Jet's value part, a lane of a pack is lane-wise).
 DOBTC_INLINE double Value(double x) { return x; }
 
@@ -42,6 +63,12 @@ constexpr double C1 = 4.16666666666666019037e-02, C2 = -1.38888888888741095749e-
                  C3 = 2.48015872894767294178e-05, C4 = -2.75573143513906633035e-07,
                  C5 = 2.08757232129817482790e-09, C6 = -1.13596475577881948265e-11;
 
+/// cos(r) on |r| <= pi/4 (fdlibm's kernel), z = r * r.
+template <typename V>
+DOBTC_INLINE V CosKernel(const V& z) {
+  return (1.0 - 0.5 * z) + z * z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
+}
+
 /// r = x - n pi/2 with n = round(x 2/pi), and sin(r), cos(r) on |r| <= pi/4.
 template <typename V>
 DOBTC_INLINE void Reduce(const V& x, V* n, V* s, V* c) {
@@ -49,7 +76,7 @@ DOBTC_INLINE void Reduce(const V& x, V* n, V* s, V* c) {
   const V r = ((x - *n * kPio2_1) - *n * kPio2_2) - *n * kPio2_3;
   const V z = r * r;
   *s = r + r * z * (S1 + z * (S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)))));
-  *c = (1.0 - 0.5 * z) + z * z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
+  *c = CosKernel(z);
 }
 }  // namespace sin_detail
 
@@ -63,5 +90,18 @@ DOBTC_INLINE double Sin(double x) {
     default: return -c;
   }
 }
+
+DOBTC_INLINE double Cos(double x) {
+  double n, s, c;
+  sin_detail::Reduce(x, &n, &s, &c);
+  switch (static_cast<long long>(n) & 3) {  // cos(n pi/2 + r)
+    case 0: return c;
+    case 1: return -s;
+    case 2: return -c;
+    default: return s;
+  }
+}
+
+DOBTC_INLINE double CosDirect(double x) { return sin_detail::CosKernel(x * x); }
 
 }  // namespace dobtc

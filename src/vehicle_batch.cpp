@@ -1,0 +1,196 @@
+// The vehicle batch kernel: vehicle lanes in packs of kBatchLanes (Pack<kBatchLanes>, one plant
+// draw per lane), spread over OpenMP threads. Built with -fno-math-errno (CMakeLists) so that
+// the lane-wise sqrt of the rotor speeds vectorises; sqrt is correctly rounded either way.
+
+#include <omp.h>
+
+#include <algorithm>
+#include <map>
+#include <stdexcept>
+#include <tuple>
+
+#include "dobtc/closed_loop.hpp"
+#include "dobtc/pack.hpp"
+#include "dobtc/vehicle_metrics.hpp"
+#include "dobtc/vehicle_rollout.hpp"
+#include "dobtc/vehicle_system.hpp"
+
+namespace dobtc {
+namespace {
+
+using LanePack = Pack<kBatchLanes>;
+
+struct VehicleBlock {
+  std::array<GainsT<LanePack>, kVehicleChannels> gains;
+  std::array<DisturbanceCoefficients<LanePack>, kVehicleChannels> dist;
+  VehiclePlantConstants<LanePack> plant;
+  std::array<int, kVehicleChannels> q{};
+  VehicleDrive drive = VehicleDrive::kMixer;
+};
+
+template <VehicleDrive kDrive>
+DOBTC_INLINE void RunDrive(const VehicleModelConstants& model, const SimulationOptions& sim,
+                           const VehicleBlock& in, LanePack* ring,
+                           VehicleMetricsAccumulator<LanePack>* metrics) {
+  VehicleSystem<LanePack, LanePack, LanePack, kDrive> sys(model, in.plant, sim, in.gains, in.q,
+                                                          in.dist, ring);
+  RunClosedLoop(sys, *metrics);
+}
+
+// The hot loop, compiled three times (AVX-512, AVX2, baseline x86-64) and picked at load time
+// by the CPU, as the channel kernel's (batch.cpp).
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(DOBTC_NO_CLONES)
+__attribute__((target_clones("avx512f", "avx2", "default")))
+#endif
+void RunVehicleBlock(const VehicleModelConstants& model, const SimulationOptions& sim,
+                     const VehicleBlock& in, LanePack* ring,
+                     VehicleMetricsAccumulator<LanePack>* metrics) {
+  switch (in.drive) {
+    case VehicleDrive::kDirect:
+      RunDrive<VehicleDrive::kDirect>(model, sim, in, ring, metrics);
+      break;
+    case VehicleDrive::kMixer:
+      RunDrive<VehicleDrive::kMixer>(model, sim, in, ring, metrics);
+      break;
+    case VehicleDrive::kMixerLag:
+      RunDrive<VehicleDrive::kMixerLag>(model, sim, in, ring, metrics);
+      break;
+  }
+}
+
+using GroupKey = std::tuple<int, int, int, int, int>;  // q of each channel, drive
+
+GroupKey KeyOf(const VehicleSetup& setup, const VehicleParameters& plant, const VehicleGains& g) {
+  return {g.channel[0].Order(), g.channel[1].Order(), g.channel[2].Order(),
+          g.channel[3].Order(), static_cast<int>(DriveOf(setup.rotors, plant))};
+}
+
+VehicleBlock MakeBlock(const VehicleSetup& setup, const std::vector<VehicleParameters>& plants,
+                       const std::vector<VehicleGains>& gains,
+                       const std::vector<VehicleScenario>& scenarios,
+                       const std::vector<VehicleLane>& lanes, const std::vector<int>& members) {
+  VehicleBlock b{};
+  {
+    const VehicleLane& first = lanes[static_cast<std::size_t>(members[0])];
+    const VehicleGains& g = gains[static_cast<std::size_t>(first.gains)];
+    for (std::size_t c = 0; c < b.q.size(); ++c) b.q[c] = g.channel[c].Order();
+    b.drive = DriveOf(setup.rotors, plants[static_cast<std::size_t>(first.plant)]);
+  }
+  for (int i = 0; i < kBatchLanes; ++i) {
+    // Pad a short block with copies of its last lane (their results are discarded).
+    const int member = members[static_cast<std::size_t>(
+        std::min<int>(i, static_cast<int>(members.size()) - 1))];
+    const VehicleLane& lane = lanes[static_cast<std::size_t>(member)];
+    const VehicleGains& vg = gains[static_cast<std::size_t>(lane.gains)];
+    const VehicleScenario& sc = scenarios[static_cast<std::size_t>(lane.scenario)];
+    for (std::size_t c = 0; c < static_cast<std::size_t>(kVehicleChannels); ++c) {
+      const GainsT<double> g = ToKernelGains(vg.channel[c]);
+      GainsT<LanePack>& pg = b.gains[c];
+      pg.delta1[i] = g.delta1;
+      pg.delta2[i] = g.delta2;
+      pg.K[i] = g.K;
+      pg.L[i] = g.L;
+      for (int j = 0; j <= kMaxObserverOrder; ++j) pg.Gamma[static_cast<std::size_t>(j)][i] =
+          g.Gamma[static_cast<std::size_t>(j)];
+      DisturbanceCoefficients<double> d{};
+      if (sc.channel[c]) d = CoefficientsOf(*sc.channel[c]);
+      DisturbanceCoefficients<LanePack>& pd = b.dist[c];
+      pd.c0[i] = d.c0;
+      pd.c1[i] = d.c1;
+      pd.c2[i] = d.c2;
+      pd.A[i] = d.A;
+      pd.f0[i] = d.f0;
+      pd.kh[i] = d.kh;
+      pd.any_chirp = pd.any_chirp || d.any_chirp;
+    }
+    const VehiclePlantConstants<double> p =
+        PlantConstantsOf(plants[static_cast<std::size_t>(lane.plant)]);
+    VehiclePlantConstants<LanePack>& pp = b.plant;
+    pp.k1phi[i] = p.k1phi;
+    pp.k2phi[i] = p.k2phi;
+    pp.l_phi[i] = p.l_phi;
+    pp.k1theta[i] = p.k1theta;
+    pp.k2theta[i] = p.k2theta;
+    pp.l_theta[i] = p.l_theta;
+    pp.k1psi[i] = p.k1psi;
+    pp.l_psi[i] = p.l_psi;
+    pp.g[i] = p.g;
+    pp.inv_m[i] = p.inv_m;
+    pp.k[i] = p.k;
+    pp.b_over_l[i] = p.b_over_l;
+    pp.inv_tau[i] = p.inv_tau;
+  }
+  return b;
+}
+
+}  // namespace
+
+std::vector<VehicleMetrics> SimulateVehicleLanes(const VehicleSetup& setup,
+                                                 const std::vector<VehicleParameters>& plants,
+                                                 const std::vector<VehicleGains>& gains,
+                                                 const std::vector<VehicleScenario>& scenarios,
+                                                 const std::vector<VehicleLane>& lanes,
+                                                 const BatchOptions& options) {
+  // Validate everything before the parallel region: nothing may throw inside it.
+  for (const VehicleLane& l : lanes) {
+    if (l.plant < 0 || l.plant >= static_cast<int>(plants.size()) || l.gains < 0 ||
+        l.gains >= static_cast<int>(gains.size()) || l.scenario < 0 ||
+        l.scenario >= static_cast<int>(scenarios.size()))
+      throw std::invalid_argument("vehicle batch lane index out of range");
+  }
+  ValidateVehicleSetup(setup);
+  for (const VehicleParameters& p : plants) ValidateVehicleParameters(p, "plant");
+  for (const VehicleGains& g : gains) ValidateVehicleGains(g);
+
+  // Work items: full packs of lanes with equal observer orders and drive, and the few left
+  // over as scalar rollouts (a pack costs about as much as a few scalar rollouts).
+  constexpr int kMinPackFill = 3;
+  std::map<GroupKey, std::vector<int>> groups;
+  for (int i = 0; i < static_cast<int>(lanes.size()); ++i) {
+    const VehicleLane& l = lanes[static_cast<std::size_t>(i)];
+    groups[KeyOf(setup, plants[static_cast<std::size_t>(l.plant)],
+                 gains[static_cast<std::size_t>(l.gains)])]
+        .push_back(i);
+  }
+  std::vector<std::vector<int>> items;
+  for (auto& [key, members] : groups) {
+    (void)key;
+    std::size_t pos = 0;
+    while (pos < members.size()) {
+      const std::size_t n = std::min<std::size_t>(kBatchLanes, members.size() - pos);
+      std::vector<int> item(members.begin() + static_cast<long>(pos),
+                            members.begin() + static_cast<long>(pos + n));
+      if (options.force_scalar || static_cast<int>(n) < kMinPackFill) {
+        for (int m : item) items.push_back({m});
+      } else {
+        items.push_back(std::move(item));
+      }
+      pos += n;
+    }
+  }
+
+  std::vector<VehicleMetrics> out(lanes.size());
+  const VehicleModelConstants model = ModelConstantsOf(setup);
+  const int n_items = static_cast<int>(items.size());
+  const int threads = std::max(1, options.threads);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+  for (int it = 0; it < n_items; ++it) {
+    const std::vector<int>& members = items[static_cast<std::size_t>(it)];
+    if (members.size() == 1) {
+      const VehicleLane& l = lanes[static_cast<std::size_t>(members[0])];
+      out[static_cast<std::size_t>(members[0])] = SimulateVehicle(
+          setup, plants[static_cast<std::size_t>(l.plant)],
+          gains[static_cast<std::size_t>(l.gains)], scenarios[static_cast<std::size_t>(l.scenario)]);
+      continue;
+    }
+    const VehicleBlock in = MakeBlock(setup, plants, gains, scenarios, lanes, members);
+    std::vector<LanePack> ring(static_cast<std::size_t>(VehicleRingSize(setup.sim, in.q)));
+    VehicleMetricsAccumulator<LanePack> metrics(setup.sim);
+    RunVehicleBlock(model, setup.sim, in, ring.empty() ? nullptr : ring.data(), &metrics);
+    for (std::size_t i = 0; i < members.size(); ++i)
+      out[static_cast<std::size_t>(members[i])] = metrics.Result(static_cast<int>(i));
+  }
+  return out;
+}
+
+}  // namespace dobtc
