@@ -53,11 +53,14 @@ class VehicleMetricsAccumulator {
           ((ch[0].dhat + ch[1].dhat) + (ch[2].dhat + ch[3].dhat)) +
           ((s.omega[0] + s.omega[1]) + (s.omega[2] + s.omega[3]));
     const double kd = static_cast<double>(s.k);
-    for (int i = 0; i < kLanes; ++i) {
-      const double b = Lanes::Get(bound, i), f = Lanes::Get(sum, i);
-      const bool ok = (b <= kDivergenceBound) & (f - f == 0.0);  // f - f: NaN unless finite
-      double& dk = Lanes::At(diverged_step_, i);
-      dk = (!ok & (dk < 0.0)) ? kd : dk;
+    if constexpr (kLanes > 1) {  // Pack<N>: the scalar rule below as vector compares and a select
+      using Vec = typename T::Vec;
+      const auto ok = (bound.v <= kDivergenceBound) & ((sum.v - sum.v) == 0.0);
+      const auto fresh = ~ok & (diverged_step_.v < 0.0);
+      diverged_step_.v = fresh ? (Vec{} + kd) : diverged_step_.v;
+    } else {
+      const bool ok = (bound <= kDivergenceBound) & (sum - sum == 0.0);  // NaN unless finite
+      diverged_step_ = (!ok & (diverged_step_ < 0.0)) ? kd : diverged_step_;
     }
     if (kLanes > 1 && (s.k & 255) != 0) return true;  // scalar: stop at once
     bool all_dead = true;

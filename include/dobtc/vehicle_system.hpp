@@ -241,10 +241,7 @@ class VehicleSystem {
         c.u_plant = MixRotors(pc_.k, pc_.b_over_l, wc0, wc1, wc2, wc3);
         c.omega_r_plant =
             ((c.omega_cmd[0] - c.omega_cmd[1]) + c.omega_cmd[2]) - c.omega_cmd[3];
-      } else {
-        c.u_plant = c.U;  // unused: the stages mix their own rotor speeds
-        c.omega_r_plant = T(0.0);
-      }
+      }  // with lag the stages mix their own rotor speeds: u_plant, omega_r_plant unused
     } else {
       c.u_known = c.U;
       c.u_plant = c.U;
