@@ -57,6 +57,9 @@ add_library(dobtc_core
   src/core/gains.cpp
   src/core/rollout.cpp
   src/core/batch.cpp
+  src/core/vehicle_system.cpp
+  src/core/vehicle_rollout.cpp
+  src/core/vehicle_batch.cpp
   src/core/stability.cpp
 )
 target_include_directories(dobtc_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include/core)
@@ -100,6 +103,9 @@ add_library(dobtc_report
   src/report/pareto_section.cpp
   src/report/machine_section.cpp
 )
+# The vehicle batch kernel's lane-wise sqrt (rotor speeds) vectorises only without errno;
+# sqrt is correctly rounded either way, so this changes no number.
+set_source_files_properties(src/core/vehicle_batch.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 # The benchmark report's machine section prints how the library was built (dobtc bench).
 string(TOUPPER "${CMAKE_BUILD_TYPE}" DOBTC_BUILD_TYPE_UPPER)
 set_source_files_properties(src/report/machine_section.cpp PROPERTIES COMPILE_DEFINITIONS
