@@ -49,6 +49,9 @@ add_library(dobtc
   src/disturbance.cpp
   src/gains.cpp
   src/problem.cpp
+  src/internal/problem_reader.cpp
+  src/vehicle_problem.cpp
+  src/vehicle_json.cpp
   src/rollout.cpp
   src/batch.cpp
   src/stability.cpp

@@ -26,47 +26,56 @@ GainsT<double> ToKernelGains(const Gains& g) {
   return k;
 }
 
-Gains GainsFromJson(const nlohmann::json& j, const std::string& where) {
-  if (!j.is_object()) throw InputError(where, 0, "", "gains must be a JSON object");
+Gains GainsFromJson(const nlohmann::json& j, const std::string& where,
+                    const std::string& key_prefix) {
+  // Keys are named key_prefix + key ("roll.delta1" in a vehicle gains file).
+  const std::string object = key_prefix.empty() ? "" : key_prefix.substr(0, key_prefix.size() - 1);
+  if (!j.is_object()) throw InputError(where, 0, object, "gains must be a JSON object");
   for (auto it = j.begin(); it != j.end(); ++it) {
     const std::string& k = it.key();
     if (k != "delta1" && k != "delta2" && k != "K" && k != "L" && k != "Gamma")
-      throw InputError(where, 0, k, "unknown key (expected delta1, delta2, K, L, Gamma)");
+      throw InputError(where, 0, key_prefix + k,
+                       "unknown key (expected delta1, delta2, K, L, Gamma)");
   }
   Gains g;
   auto number = [&](const char* key, double* out) {
-    if (!j.contains(key)) throw InputError(where, 0, key, "missing");
-    if (!j[key].is_number()) throw InputError(where, 0, key, "must be a number");
+    if (!j.contains(key)) throw InputError(where, 0, key_prefix + key, "missing");
+    if (!j[key].is_number()) throw InputError(where, 0, key_prefix + key, "must be a number");
     *out = j[key].get<double>();
   };
   number("delta1", &g.delta1);
   number("delta2", &g.delta2);
   number("K", &g.K);
   number("L", &g.L);
-  if (!j.contains("Gamma")) throw InputError(where, 0, "Gamma", "missing");
+  const std::string gamma = key_prefix + "Gamma";
+  if (!j.contains("Gamma")) throw InputError(where, 0, gamma, "missing");
   const auto& G = j["Gamma"];
   if (!G.is_array() || G.empty() || G.size() > static_cast<std::size_t>(kMaxObserverOrder + 1))
-    throw InputError(where, 0, "Gamma",
+    throw InputError(where, 0, gamma,
                      "must be an array of 1.." + std::to_string(kMaxObserverOrder + 1) +
                          " numbers (Gamma_0..Gamma_q)");
   g.Gamma.clear();
   for (const auto& x : G) {
-    if (!x.is_number()) throw InputError(where, 0, "Gamma", "entries must be numbers");
+    if (!x.is_number()) throw InputError(where, 0, gamma, "entries must be numbers");
     g.Gamma.push_back(x.get<double>());
   }
   return g;
 }
 
-Gains LoadGainsFile(const std::string& path) {
+nlohmann::json LoadJsonFile(const std::string& path, const char* what) {
   std::ifstream in(path);
-  if (!in) throw InputError(path, 0, "", "cannot open gains file");
+  if (!in) throw InputError(path, 0, "", std::string("cannot open ") + what);
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(in);
   } catch (const nlohmann::json::parse_error& e) {
     throw InputError(path, 0, "", std::string("invalid JSON: ") + e.what());
   }
-  return GainsFromJson(j, path);
+  return j;
+}
+
+Gains LoadGainsFile(const std::string& path) {
+  return GainsFromJson(LoadJsonFile(path, "gains file"), path);
 }
 
 }  // namespace dobtc

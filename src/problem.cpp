@@ -1,13 +1,6 @@
 #include "dobtc/problem.hpp"
 
-#include <cmath>
-#include <cstdint>
-#include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <initializer_list>
-#include <limits>
-#include <sstream>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -16,271 +9,18 @@
 
 #include "dobtc/errors.hpp"
 #include "dobtc/metrics.hpp"
+#include "internal/problem_reader.hpp"
 
 namespace dobtc {
 namespace {
 
-/// `count` above this is taken for a typo: a million rollouts of the default loop is already
-/// hours of work, and the expanded scenarios are held in memory.
-constexpr std::int64_t kMaxScenarioCount = 1'000'000;
-/// N = round(T/h) above this is taken for a typo (and keeps std::lround far from overflow):
-/// 1e9 samples is about an hour per rollout at the kernel's speed.
-constexpr double kMaxSteps = 1e9;
+using internal::Join;
+using internal::Section;
+using internal::TypeName;
+using internal::ValueReader;
 
-// The spellings of problem.hpp's enums, in one place (ToString below and the parser).
-constexpr std::pair<ConstraintSet, std::string_view> kConstraintSets[] = {
-    {ConstraintSet::kPaper, "paper"},
-    {ConstraintSet::kHurwitz, "hurwitz"},
-    {ConstraintSet::kNone, "none"}};
-constexpr std::pair<Aggregate, std::string_view> kAggregates[] = {{Aggregate::kMean, "mean"},
-                                                                  {Aggregate::kMax, "max"}};
-constexpr std::pair<Normalize, std::string_view> kNormalizes[] = {
-    {Normalize::kNone, "none"}, {Normalize::kBaseline, "baseline"}};
-
-template <typename E, std::size_t N>
-std::string_view NameIn(const std::pair<E, std::string_view> (&table)[N], E e) {
-  for (const auto& [v, s] : table)
-    if (v == e) return s;
-  return "?";
-}
-template <typename E, std::size_t N>
-std::optional<E> ParseIn(const std::pair<E, std::string_view> (&table)[N], std::string_view s) {
-  for (const auto& [v, n] : table)
-    if (n == s) return v;
-  return std::nullopt;
-}
-template <typename E, std::size_t N>
-std::string NamesIn(const std::pair<E, std::string_view> (&table)[N]) {
-  std::string out;
-  for (const auto& [v, n] : table) out += (out.empty() ? "" : " | ") + std::string(n);
-  return out;
-}
-
-std::optional<ConstraintSet> ConstraintSetFromString(std::string_view s) {
-  return ParseIn(kConstraintSets, s);
-}
-std::optional<Aggregate> AggregateFromString(std::string_view s) { return ParseIn(kAggregates, s); }
-std::optional<Normalize> NormalizeFromString(std::string_view s) { return ParseIn(kNormalizes, s); }
-
-/// The paper's step reference of each channel (section IV: 0.4, 0.5, 0.3 rad and 25 m).
-double PaperStep(Channel c) {
-  switch (c) {
-    case Channel::kRoll: return 0.4;
-    case Channel::kPitch: return 0.5;
-    case Channel::kYaw: return 0.3;
-    case Channel::kAltitude: return 25.0;
-  }
-  return 0.0;
-}
-
-/// A number as messages show it: enough digits to tell 1e-4 from 1.0001e-4.
-std::string Show(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.10g", x);
-  return buf;
-}
-
-std::string Join(const std::vector<std::string>& items) {
-  std::string out;
-  for (const auto& s : items) out += (out.empty() ? "" : ", ") + s;
-  return out;
-}
-
-std::string TypeName(const toml::node& n) {
-  switch (n.type()) {
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a float";
-    case toml::node_type::boolean: return "a boolean";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::table: return "a table";
-    case toml::node_type::date:
-    case toml::node_type::time:
-    case toml::node_type::date_time: return "a date/time";
-    case toml::node_type::none: break;
-  }
-  return "nothing";
-}
-
-int LineOf(const toml::node& n) { return static_cast<int>(n.source().begin.line); }
-
-/// Reads single TOML values of one source; every failure is an InputError naming the source,
-/// the node's line and the key.
-class ValueReader {
- public:
-  explicit ValueReader(std::string source) : source_(std::move(source)) {}
-
-  const std::string& Source() const { return source_; }
-
-  [[noreturn]] void Fail(int line, const std::string& key, const std::string& what) const {
-    throw InputError(source_, line, key, what);
-  }
-  [[noreturn]] void Fail(const toml::node& at, const std::string& key,
-                         const std::string& what) const {
-    Fail(LineOf(at), key, what);
-  }
-
-  /// A finite number; TOML integers are accepted (h = 1 means 1.0).
-  double Number(const toml::node& n, const std::string& key) const {
-    double x = 0.0;
-    if (const auto* i = n.as_integer())
-      x = static_cast<double>(i->get());
-    else if (const auto* f = n.as_floating_point())
-      x = f->get();
-    else
-      Fail(n, key, "must be a number (got " + TypeName(n) + ")");
-    if (!std::isfinite(x)) Fail(n, key, "must be finite (got " + Show(x) + ")");
-    return x;
-  }
-
-  std::int64_t Integer(const toml::node& n, const std::string& key) const {
-    const auto* i = n.as_integer();
-    if (!i) Fail(n, key, "must be an integer (got " + TypeName(n) + ")");
-    return i->get();
-  }
-
-  const std::string& String(const toml::node& n, const std::string& key) const {
-    const auto* s = n.as_string();
-    if (!s) Fail(n, key, "must be a string (got " + TypeName(n) + ")");
-    return s->get();
-  }
-
-  const toml::array& Array(const toml::node& n, const std::string& key,
-                           const std::string& expected) const {
-    const auto* a = n.as_array();
-    if (!a) Fail(n, key, "must be " + expected + " (got " + TypeName(n) + ")");
-    return *a;
-  }
-
-  /// Exactly two numbers [a, b].
-  std::array<double, 2> Pair(const toml::node& n, const std::string& key) const {
-    const toml::array& a = Array(n, key, "an array of 2 numbers");
-    if (a.size() != 2)
-      Fail(n, key,
-           "must be an array of 2 numbers (got " + std::to_string(a.size()) + " entries)");
-    return {Number(a[0], key), Number(a[1], key)};
-  }
-
-  /// A search box [lo, hi], lo <= hi.
-  Box BoxOf(const toml::node& n, const std::string& key) const {
-    const toml::array& a = Array(n, key, "a [lo, hi] box");
-    if (a.size() != 2)
-      Fail(n, key, "must be a [lo, hi] box (got " + std::to_string(a.size()) + " entries)");
-    const double lo = Number(a[0], key), hi = Number(a[1], key);
-    if (lo > hi) Fail(n, key, "lo > hi in [" + Show(lo) + ", " + Show(hi) + "]");
-    return {lo, hi};
-  }
-
-  /// A scenario parameter: a number x (the range [x, x]) or a range [lo, hi], lo <= hi.
-  Range RangeOf(const toml::node& n, const std::string& key) const {
-    if (n.is_array()) {
-      const toml::array& a = *n.as_array();
-      if (a.size() != 2)
-        Fail(n, key, "a range must be [lo, hi] (got " + std::to_string(a.size()) + " entries)");
-      const double lo = Number(a[0], key), hi = Number(a[1], key);
-      if (lo > hi) Fail(n, key, "lo > hi in [" + Show(lo) + ", " + Show(hi) + "]");
-      return {lo, hi};
-    }
-    if (!n.is_number())
-      Fail(n, key, "must be a number or a [lo, hi] range (got " + TypeName(n) + ")");
-    const double x = Number(n, key);
-    return {x, x};
-  }
-
- private:
-  std::string source_;
-};
-
-/// One table of the file. `prefix` is how its keys are named in messages: "[simulation] ",
-/// "[[scenario]] #2 ", "[channel] reference.", or "" for the top level.
-class Section {
- public:
-  Section(const ValueReader& reader, std::string prefix, const toml::table& table)
-      : reader_(reader), prefix_(std::move(prefix)), table_(table) {}
-
-  std::string Key(std::string_view key) const { return prefix_ + std::string(key); }
-  const toml::table& Table() const { return table_; }
-  const toml::node* Find(std::string_view key) const { return table_.get(key); }
-  /// The line of `key`, or of the table when the key is absent.
-  int LineOf(std::string_view key) const {
-    const toml::node* n = Find(key);
-    return n ? dobtc::LineOf(*n) : dobtc::LineOf(table_);
-  }
-
-  [[noreturn]] void Fail(std::string_view key, const std::string& what) const {
-    reader_.Fail(LineOf(key), Key(key), what);
-  }
-
-  /// Rejects the first key not in `allowed` (naming `expected` or the allowed list).
-  void AllowOnly(const std::vector<std::string>& allowed, const std::string& expected = "") const {
-    for (const auto& [k, v] : table_) {
-      bool ok = false;
-      for (const auto& a : allowed) ok = ok || k.str() == a;
-      if (ok) continue;
-      const int line = k.source().begin.line > 0 ? static_cast<int>(k.source().begin.line)
-                                                 : dobtc::LineOf(v);
-      // At the top level a table is shown as it is written: [name] or [[name]].
-      std::string shown(k.str());
-      if (prefix_.empty() && v.is_table()) shown = "[" + shown + "]";
-      if (prefix_.empty() && v.is_array_of_tables()) shown = "[[" + shown + "]]";
-      reader_.Fail(line, Key(shown),
-                   "unknown key (expected " + (expected.empty() ? Join(allowed) : expected) + ")");
-    }
-  }
-
-  std::optional<double> Number(std::string_view key) const {
-    const toml::node* n = Find(key);
-    if (!n) return std::nullopt;
-    return reader_.Number(*n, Key(key));
-  }
-  double RequiredNumber(std::string_view key) const {
-    if (!Find(key)) Fail(key, "missing (required)");
-    return *Number(key);
-  }
-  /// A number that must be > 0.
-  std::optional<double> Positive(std::string_view key) const {
-    const auto x = Number(key);
-    if (x && !(*x > 0.0)) Fail(key, "must be > 0 (got " + Show(*x) + ")");
-    return x;
-  }
-  std::optional<std::int64_t> Integer(std::string_view key) const {
-    const toml::node* n = Find(key);
-    if (!n) return std::nullopt;
-    return reader_.Integer(*n, Key(key));
-  }
-  std::optional<std::string> String(std::string_view key) const {
-    const toml::node* n = Find(key);
-    if (!n) return std::nullopt;
-    return reader_.String(*n, Key(key));
-  }
-  /// One of a fixed set of spellings (`names` = "a | b | c" for the message).
-  template <typename E>
-  std::optional<E> Choice(std::string_view key, std::optional<E> (*from_string)(std::string_view),
-                          const std::string& names) const {
-    const auto s = String(key);
-    if (!s) return std::nullopt;
-    const std::optional<E> e = from_string(*s);
-    if (!e) Fail(key, "unknown value \"" + *s + "\" (expected " + names + ")");
-    return e;
-  }
-  std::optional<std::array<double, 2>> Pair(std::string_view key) const {
-    const toml::node* n = Find(key);
-    if (!n) return std::nullopt;
-    return reader_.Pair(*n, Key(key));
-  }
-  std::optional<Box> BoxOf(std::string_view key) const {
-    const toml::node* n = Find(key);
-    if (!n) return std::nullopt;
-    return reader_.BoxOf(*n, Key(key));
-  }
-
- private:
-  const ValueReader& reader_;
-  std::string prefix_;
-  const toml::table& table_;
-};
-
-/// Builds a Problem from a parsed document, section by section (SPEC 8).
+/// Builds a Problem from a parsed document, section by section (SPEC 8). The readers of each
+/// section are shared with vehicle problems (internal/problem_reader.hpp).
 class ProblemParser {
  public:
   ProblemParser(const std::string& source, const toml::table& root)
@@ -306,12 +46,7 @@ class ProblemParser {
  private:
   /// The top-level table `name`, or nullptr if absent; throws if it is not a table.
   const toml::table* SectionTable(std::string_view name) const {
-    const toml::node* n = root_.Find(name);
-    if (!n) return nullptr;
-    if (!n->is_table())
-      reader_.Fail(*n, "[" + std::string(name) + "]",
-                   "must be a table (got " + TypeName(*n) + ")");
-    return n->as_table();
+    return root_.SubTable(name, "[" + std::string(name) + "]");
   }
 
   void ReadName() {
@@ -327,11 +62,7 @@ class ProblemParser {
     const toml::table* t = SectionTable("model");
     if (!t) return;
     const Section s(reader_, "[model] ", *t);
-    QuadrotorParameters& p = problem_.params;
-    const std::pair<const char*, double*> fields[] = {
-        {"m", &p.m},     {"g", &p.g},     {"l", &p.l},
-        {"Ixx", &p.Ixx}, {"Iyy", &p.Iyy}, {"Izz", &p.Izz},
-        {"Jr", &p.Jr},   {"k_thrust", &p.k_thrust}, {"b_drag", &p.b_drag}};
+    const auto fields = internal::QuadrotorFields(problem_.params);
     std::vector<std::string> allowed;
     for (const auto& [key, out] : fields) allowed.emplace_back(key);
     s.AllowOnly(allowed);
@@ -346,70 +77,18 @@ class ProblemParser {
       s.AllowOnly({"name", "F", "Fplus", "reference"});
       if (const auto c = s.Choice<Channel>("name", ChannelFromString, ChannelNames()))
         problem_.channel = *c;
-      if (const auto F = s.Pair("F")) {
-        // F+ = F^T/(F^T F) (SPEC 1) needs F != 0.
-        if ((*F)[0] == 0.0 && (*F)[1] == 0.0) s.Fail("F", "must not be [0, 0]");
-        problem_.F = *F;
-      }
+      if (const auto F = internal::ReadF(s)) problem_.F = *F;
       if (const auto Fp = s.Pair("Fplus")) problem_.Fplus = *Fp;
     }
-    problem_.reference = Reference::Step(PaperStep(problem_.channel));
+    problem_.reference = Reference::Step(internal::PaperStep(problem_.channel));
     if (const toml::node* r = t ? t->get("reference") : nullptr)
-      problem_.reference = ReadReference(*r);
-  }
-
-  /// `reference`: a number (a step), { kind = "step", value } or
-  /// { kind = "sine", offset = 0, amplitude, frequency } (SPEC 4).
-  Reference ReadReference(const toml::node& n) const {
-    const std::string key = "[channel] reference";
-    if (n.is_number()) return Reference::Step(reader_.Number(n, key));
-    if (!n.is_table())
-      reader_.Fail(n, key,
-                   "must be a number (a step) or a table { kind = \"sine\", offset, amplitude, "
-                   "frequency } (got " + TypeName(n) + ")");
-    const Section s(reader_, key + ".", *n.as_table());
-    const auto kind = s.String("kind");
-    if (!kind) s.Fail("kind", "missing (\"step\" | \"sine\")");
-    if (*kind == "step") {
-      s.AllowOnly({"kind", "value"});
-      return Reference::Step(s.RequiredNumber("value"));
-    }
-    if (*kind == "sine") {
-      s.AllowOnly({"kind", "offset", "amplitude", "frequency"});
-      const double offset = s.Number("offset").value_or(0.0);
-      const double amplitude = s.RequiredNumber("amplitude");
-      if (!s.Find("frequency")) s.Fail("frequency", "missing (required) [Hz]");
-      return Reference::Sine(offset, amplitude, *s.Positive("frequency"));
-    }
-    s.Fail("kind", "unknown value \"" + *kind + "\" (expected step | sine)");
+      problem_.reference = internal::ReadReference(reader_, *r, "[channel] reference");
   }
 
   void ReadSimulation() {
     const toml::table* t = SectionTable("simulation");
     if (!t) return;
-    const Section s(reader_, "[simulation] ", *t);
-    s.AllowOnly({"h", "T", "quadrature", "window", "switch", "phi"});
-    SimulationOptions& o = problem_.sim;
-    if (const auto h = s.Positive("h")) o.h = *h;
-    if (const auto T = s.Number("T")) o.T = *T;
-    if (!(o.T >= o.h)) s.Fail("T", "must be >= h = " + Show(o.h) + " (got " + Show(o.T) + ")");
-    if (o.T / o.h > kMaxSteps)
-      s.Fail("T", "N = T/h = " + Show(o.T / o.h) + " samples, more than the " + Show(kMaxSteps) +
-                      " allowed");
-    if (const auto q = s.Choice<Quadrature>("quadrature", QuadratureFromString, QuadratureNames()))
-      o.quadrature = *q;
-    if (const auto w = s.Integer("window")) {
-      // Simpson's rule pairs the intervals (SPEC 3).
-      if (*w < 2) s.Fail("window", "must be >= 2 (got " + std::to_string(*w) + ")");
-      if (*w % 2 != 0) s.Fail("window", "must be even (got " + std::to_string(*w) + ", odd)");
-      if (*w > std::numeric_limits<int>::max())
-        s.Fail("window", "must be <= " + std::to_string(std::numeric_limits<int>::max()));
-      o.window = static_cast<int>(*w);
-    }
-    if (const auto sw =
-            s.Choice<SwitchFunction>("switch", SwitchFunctionFromString, SwitchFunctionNames()))
-      o.switch_function = *sw;
-    if (const auto phi = s.Positive("phi")) o.phi = *phi;
+    internal::ReadSimulation(Section(reader_, "[simulation] ", *t), problem_.sim);
   }
 
   void ReadScenarios() {
@@ -425,64 +104,11 @@ class ProblemParser {
       if (!list[i].is_table())
         reader_.Fail(list[i], prefix.substr(0, prefix.size() - 1),
                      "must be a table (got " + TypeName(list[i]) + ")");
-      const ScenarioSpec spec = ReadScenario(Section(reader_, prefix, *list[i].as_table()));
+      const ScenarioSpec spec =
+          internal::ReadScenario(Section(reader_, prefix, *list[i].as_table()));
       problem_.scenario_specs.push_back(spec);
       for (const Disturbance& d : SampleScenarios(spec)) problem_.scenarios.push_back(d);
     }
-  }
-
-  ScenarioSpec ReadScenario(const Section& s) const {
-    const auto family = s.Choice<Family>("family", FamilyFromString, FamilyNames());
-    if (!family) s.Fail("family", "missing (" + FamilyNames() + ")");
-    ScenarioSpec spec;
-    spec.family = *family;
-    spec.line = dobtc::LineOf(s.Table());
-
-    const std::vector<std::string> names = FamilyParameterNames(spec.family);
-    // A key of another family is most likely a wrong family, so say which family it is from.
-    for (const auto& [k, v] : s.Table()) {
-      const std::string key(k.str());
-      if (key == "family" || key == "count" || key == "seed") continue;
-      bool mine = false;
-      for (const auto& p : names) mine = mine || key == p;
-      if (mine) continue;
-      std::vector<std::string> owners;
-      for (Family f : {Family::kConstant, Family::kRamp, Family::kParabolic, Family::kChirp})
-        for (const auto& p : FamilyParameterNames(f))
-          if (p == key) owners.emplace_back(ToString(f));
-      const std::string takes = std::string(ToString(spec.family)) + " takes " + Join(names);
-      if (!owners.empty())
-        s.Fail(key, "is a parameter of " + Join(owners) + ", not of family \"" +
-                        std::string(ToString(spec.family)) + "\" (" + takes + ")");
-      s.Fail(key, "unknown key (expected family, count, seed; " + takes + ")");
-    }
-
-    // Unset parameters are the family's paper preset (SPEC 2).
-    const Disturbance preset = Disturbance::PaperPreset(spec.family);
-    const std::pair<const char*, std::pair<Range*, double>> params[] = {
-        {"d0", {&spec.d0, preset.d0}}, {"d1", {&spec.d1, preset.d1}},
-        {"d2", {&spec.d2, preset.d2}}, {"v", {&spec.v, preset.v}},
-        {"A", {&spec.A, preset.A}},    {"f0", {&spec.f0, preset.f0}},
-        {"f1", {&spec.f1, preset.f1}}, {"Tc", {&spec.Tc, preset.Tc}}};
-    for (const auto& [key, slot] : params) {
-      const auto [range, preset_value] = slot;
-      *range = {preset_value, preset_value};
-      if (const toml::node* n = s.Find(key)) *range = reader_.RangeOf(*n, s.Key(key));
-    }
-    if (spec.family == Family::kChirp && !(spec.Tc.lo > 0.0))
-      s.Fail("Tc", "must be > 0 (the chirp rate is (f1 - f0)/Tc), got " + Show(spec.Tc.lo));
-
-    if (const auto count = s.Integer("count")) {
-      if (*count < 1 || *count > kMaxScenarioCount)
-        s.Fail("count", "must be in 1.." + std::to_string(kMaxScenarioCount) + " (got " +
-                            std::to_string(*count) + ")");
-      spec.count = static_cast<int>(*count);
-    }
-    if (const auto seed = s.Integer("seed")) {
-      if (*seed < 0) s.Fail("seed", "must be >= 0 (got " + std::to_string(*seed) + ")");
-      spec.seed = static_cast<std::uint64_t>(*seed);
-    }
-    return spec;
   }
 
   void ReadGains() {
@@ -490,51 +116,14 @@ class ProblemParser {
     if (!t)
       reader_.Fail(0, "[gains]",
                    "missing [gains]: the baseline gains delta1, delta2, K, L, Gamma are required");
-    const Section s(reader_, "[gains] ", *t);
-    s.AllowOnly({"delta1", "delta2", "K", "L", "Gamma"});
-    Gains& g = problem_.baseline;
-    g.delta1 = s.RequiredNumber("delta1");
-    g.delta2 = s.RequiredNumber("delta2");
-    g.K = s.RequiredNumber("K");
-    g.L = s.RequiredNumber("L");
-    const toml::node* n = s.Find("Gamma");
-    if (!n) s.Fail("Gamma", "missing (required)");
-    const std::string key = s.Key("Gamma");
-    const std::string expected = "an array of 1.." + std::to_string(kMaxObserverOrder + 1) +
-                                 " numbers (Gamma_0..Gamma_q, observer order q <= " +
-                                 std::to_string(kMaxObserverOrder) + ")";
-    const toml::array& a = reader_.Array(*n, key, expected);
-    if (a.empty() || a.size() > static_cast<std::size_t>(kMaxObserverOrder + 1))
-      reader_.Fail(*n, key, "must be " + expected + ", got " + std::to_string(a.size()));
-    g.Gamma.clear();
-    for (const toml::node& x : a) g.Gamma.push_back(reader_.Number(x, key));
+    problem_.baseline = internal::ReadGains(Section(reader_, "[gains] ", *t));
   }
 
   void ReadSearch() {
     const toml::table* t = SectionTable("search");
     if (!t) return;
-    const Section s(reader_, "[search] ", *t);
-    s.AllowOnly({"delta1", "delta2", "K", "L", "Gamma", "constraints"});
-    SearchSpace& box = problem_.search;
-    box.delta1 = s.BoxOf("delta1");
-    box.delta2 = s.BoxOf("delta2");
-    box.K = s.BoxOf("K");
-    box.L = s.BoxOf("L");
-    if (const toml::node* n = s.Find("Gamma")) {
-      const std::string key = s.Key("Gamma");
-      const std::size_t q1 = problem_.baseline.Gamma.size();
-      const std::string expected = "an array of q + 1 = " + std::to_string(q1) +
-                                   " [lo, hi] boxes (the length of [gains] Gamma)";
-      const toml::array& a = reader_.Array(*n, key, expected);
-      if (a.size() != q1)
-        reader_.Fail(*n, key, "must be " + expected + ", got " + std::to_string(a.size()));
-      box.Gamma.clear();
-      for (std::size_t j = 0; j < a.size(); ++j)
-        box.Gamma.emplace_back(reader_.BoxOf(a[j], key + "[" + std::to_string(j) + "]"));
-    }
-    if (const auto c = s.Choice<ConstraintSet>("constraints", ConstraintSetFromString,
-                                               NamesIn(kConstraintSets)))
-      box.constraints = *c;
+    problem_.search = internal::ReadSearch(Section(reader_, "[search] ", *t),
+                                           problem_.baseline.Gamma.size(), "[gains] Gamma");
   }
 
   void ReadObjective() {
@@ -548,44 +137,15 @@ class ProblemParser {
     s.AllowOnly(allowed, "a metric (" + Join(metrics) +
                              ") or aggregate, normalize, u_max_limit, tv_limit");
     Objective& o = problem_.objective;
-    // Weights in SPEC 6 order. A zero weight is left out rather than kept: a diverged rollout's
-    // metrics are +inf, and 0 * inf would turn its cost into NaN instead of +inf.
-    bool any_weight = false;
-    std::vector<std::pair<std::string, double>> weights;
-    for (const auto& m : metrics) {
-      const auto w = s.Number(m);
-      if (!w) continue;
-      any_weight = true;
-      if (*w < 0.0) s.Fail(m, "weight must be >= 0 (got " + Show(*w) + ")");
-      if (*w > 0.0) weights.emplace_back(m, *w);
-    }
-    if (any_weight) {
-      if (weights.empty())
-        reader_.Fail(*t, "[objective]", "at least one metric weight must be > 0");
-      o.weights = std::move(weights);
-    }
-    if (const auto a = s.Choice<Aggregate>("aggregate", AggregateFromString, NamesIn(kAggregates)))
+    if (auto w = internal::ReadWeights(s, *t, "[objective]")) o.weights = std::move(*w);
+    if (const auto a = s.Choice<Aggregate>("aggregate", internal::AggregateFromString,
+                                           internal::AggregateNames()))
       o.aggregate = *a;
-    if (const auto n = s.Choice<Normalize>("normalize", NormalizeFromString, NamesIn(kNormalizes)))
+    if (const auto n = s.Choice<Normalize>("normalize", internal::NormalizeFromString,
+                                           internal::NormalizeNames()))
       o.normalize = *n;
-    o.u_max_limit = ReadLimit(s, "u_max_limit");
-    o.tv_limit = ReadLimit(s, "tv_limit");
-  }
-
-  /// A hard limit: a number > 0, or "baseline" (the baseline's value in each scenario).
-  Limit ReadLimit(const Section& s, std::string_view key) const {
-    const toml::node* n = s.Find(key);
-    if (!n) return {};
-    const std::string expected = "a number > 0 or \"baseline\"";
-    if (const auto* str = n->as_string()) {
-      if (str->get() != "baseline")
-        s.Fail(key, "must be " + expected + " (got \"" + str->get() + "\")");
-      return {Limit::Kind::kBaseline, 0.0};
-    }
-    if (!n->is_number()) s.Fail(key, "must be " + expected + " (got " + TypeName(*n) + ")");
-    const double x = reader_.Number(*n, s.Key(key));
-    if (!(x > 0.0)) s.Fail(key, "must be " + expected + " (got " + Show(x) + ")");
-    return {Limit::Kind::kValue, x};
+    o.u_max_limit = internal::ReadLimit(s, "u_max_limit");
+    o.tv_limit = internal::ReadLimit(s, "tv_limit");
   }
 
   ValueReader reader_;
@@ -608,30 +168,12 @@ LoopSetup Problem::Setup() const {
 }
 
 Problem ParseProblem(const std::string& toml_text, const std::string& source) {
-  toml::table root;
-  try {
-    root = toml::parse(toml_text, source);
-  } catch (const toml::parse_error& e) {
-    throw InputError(source, static_cast<int>(e.source().begin.line), "",
-                     "invalid TOML: " + std::string(e.description()));
-  }
+  const toml::table root = internal::ParseToml(toml_text, source);
   return ProblemParser(source, root).Parse();
 }
 
 Problem LoadProblem(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw InputError(path, 0, "", "is a directory, not a problem file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "", "cannot open problem file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw InputError(path, 0, "", "cannot read problem file");
-  return ParseProblem(text.str(), path);
+  return ParseProblem(internal::ReadProblemText(path), path);
 }
-
-std::string_view ToString(ConstraintSet c) { return NameIn(kConstraintSets, c); }
-std::string_view ToString(Aggregate a) { return NameIn(kAggregates, a); }
-std::string_view ToString(Normalize n) { return NameIn(kNormalizes, n); }
 
 }  // namespace dobtc

@@ -10,6 +10,7 @@ set(DOBTC_TEST_SOURCES
   batch_test.cpp
   paper_presets_test.cpp
   problem_test.cpp
+  vehicle_problem_test.cpp
   stability_test.cpp
   tuner_test.cpp
 )

@@ -41,9 +41,13 @@ struct GainsT {
 /// 0..kMaxObserverOrder.
 GainsT<double> ToKernelGains(const Gains& g);
 
-/// Parses {"delta1", "delta2", "K", "L", "Gamma"}; `where` names the source in messages.
+/// Parses {"delta1", "delta2", "K", "L", "Gamma"}; `where` names the source in messages, and
+/// keys are named `key_prefix` + key ("roll." in a vehicle gains file).
 /// Throws dobtc::InputError on a missing or mistyped key or an unknown key.
-Gains GainsFromJson(const nlohmann::json& j, const std::string& where);
+Gains GainsFromJson(const nlohmann::json& j, const std::string& where,
+                    const std::string& key_prefix = "");
+/// Reads a JSON file (throws InputError naming the file; `what` = "gains file", ...).
+nlohmann::json LoadJsonFile(const std::string& path, const char* what);
 /// Reads a gains JSON file (throws InputError naming the file).
 Gains LoadGainsFile(const std::string& path);
 

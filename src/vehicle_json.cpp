@@ -1,0 +1,87 @@
+#include "dobtc/vehicle_json.hpp"
+
+#include "dobtc/errors.hpp"
+#include "dobtc/json_io.hpp"
+
+namespace dobtc {
+namespace {
+
+std::string ChannelKey(int c) { return std::string(ToString(kVehicleChannelOrder[c])); }
+
+}  // namespace
+
+VehicleGains VehicleGainsFromJson(const nlohmann::json& j, const std::string& where,
+                                  const VehicleGains& base) {
+  if (!j.is_object())
+    throw InputError(where, 0, "", "vehicle gains must be a JSON object {\"roll\": {...}, ...}");
+  if (j.contains("delta1") || j.contains("Gamma"))
+    throw InputError(where, 0, "",
+                     "is a channel gains file {delta1, ...}; a vehicle problem reads "
+                     "{\"roll\": {gains}, \"pitch\": ..., \"yaw\": ..., \"altitude\": ...}");
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    bool known = false;
+    for (int c = 0; c < kVehicleChannels; ++c) known = known || it.key() == ChannelKey(c);
+    if (!known)
+      throw InputError(where, 0, it.key(), "unknown key (expected roll, pitch, yaw, altitude)");
+  }
+  if (j.empty())
+    throw InputError(where, 0, "", "names no channel (expected roll, pitch, yaw, altitude)");
+  VehicleGains g = base;
+  for (int c = 0; c < kVehicleChannels; ++c)
+    if (j.contains(ChannelKey(c)))
+      g.channel[c] = GainsFromJson(j[ChannelKey(c)], where, ChannelKey(c) + ".");
+  return g;
+}
+
+VehicleGains LoadVehicleGainsFile(const std::string& path, const VehicleGains& base) {
+  return VehicleGainsFromJson(LoadJsonFile(path, "gains file"), path, base);
+}
+
+nlohmann::ordered_json VehicleGainsToJson(const VehicleGains& g) {
+  nlohmann::ordered_json j;
+  for (int c = 0; c < kVehicleChannels; ++c) j[ChannelKey(c)] = GainsToOrderedJson(g.channel[c]);
+  return j;
+}
+
+nlohmann::ordered_json VehicleMetricsToJson(const VehicleMetrics& m) {
+  nlohmann::ordered_json j;
+  for (int c = 0; c < kVehicleChannels; ++c)
+    j["channels"][ChannelKey(c)]["metrics"] = MetricsToJson(m.channel[c]);
+  nlohmann::ordered_json& v = j["vehicle"];
+  v["rotor_sat_frac"] = JsonNumber(m.rotor_sat_frac);
+  v["omega_peak"] = JsonNumber(m.omega_peak);
+  v["roll_max_abs"] = m.diverged ? nlohmann::ordered_json(nullptr) : JsonNumber(m.roll_max_abs);
+  v["pitch_max_abs"] = m.diverged ? nlohmann::ordered_json(nullptr) : JsonNumber(m.pitch_max_abs);
+  v["diverged"] = m.diverged;
+  if (m.diverged) v["diverged_at"] = m.diverged_at;
+  return j;
+}
+
+nlohmann::ordered_json VehicleScenarioToJson(const VehicleScenario& s) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  for (int c = 0; c < kVehicleChannels; ++c) {
+    if (!s.channel[c]) continue;
+    j[ChannelKey(c)]["family"] = std::string(ToString(s.channel[c]->family));
+    j[ChannelKey(c)]["parameters"] = DisturbanceToJson(*s.channel[c]);
+  }
+  return j;
+}
+
+nlohmann::ordered_json VehicleParametersToJson(const VehicleParameters& p) {
+  nlohmann::ordered_json j;
+  const QuadrotorParameters& b = p.body;
+  j["m"] = b.m;
+  j["g"] = b.g;
+  j["l"] = b.l;
+  j["Ixx"] = b.Ixx;
+  j["Iyy"] = b.Iyy;
+  j["Izz"] = b.Izz;
+  j["Jr"] = b.Jr;
+  j["k_thrust"] = b.k_thrust;
+  j["b_drag"] = b.b_drag;
+  j["omega_max"] = p.omega_max;
+  j["motor_tau"] = p.motor_tau;
+  return j;
+}
+
+}  // namespace dobtc

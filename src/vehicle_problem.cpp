@@ -1,0 +1,450 @@
+#include "dobtc/vehicle_problem.hpp"
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <toml++/toml.h>
+
+#include "dobtc/errors.hpp"
+#include "dobtc/metrics.hpp"
+#include "internal/problem_reader.hpp"
+
+namespace dobtc {
+namespace {
+
+using internal::Join;
+using internal::Section;
+using internal::Show;
+using internal::TypeName;
+using internal::ValueReader;
+
+constexpr std::pair<RotorMode, std::string_view> kRotorModes[] = {{RotorMode::kMixer, "mixer"},
+                                                                  {RotorMode::kNone, "none"}};
+
+std::string RotorModeNames() { return "mixer | none"; }
+
+std::string ChannelKey(int c) { return std::string(ToString(kVehicleChannelOrder[c])); }
+
+/// [model] / [plant] keys: section 1's, then the rotor limit and lag (SPEC 10).
+std::vector<std::string> ParameterKeys() {
+  QuadrotorParameters p;
+  std::vector<std::string> keys;
+  for (const auto& [key, out] : internal::QuadrotorFields(p)) keys.emplace_back(key);
+  keys.emplace_back("omega_max");
+  keys.emplace_back("motor_tau");
+  return keys;
+}
+
+double* ParameterSlot(VehicleParameters& p, const std::string& key) {
+  if (key == "omega_max") return &p.omega_max;
+  if (key == "motor_tau") return &p.motor_tau;
+  for (const auto& [k, out] : internal::QuadrotorFields(p.body))
+    if (key == k) return out;
+  return nullptr;
+}
+
+/// Builds a VehicleProblem from a parsed document, section by section (SPEC 10).
+class VehicleParser {
+ public:
+  VehicleParser(const std::string& source, const toml::table& root)
+      : reader_(source), root_(reader_, "", root) {}
+
+  VehicleProblem Parse() {
+    root_.AllowOnly({"name", "model", "plant", "simulation", "vehicle", "scenario", "objective",
+                     "uncertainty"},
+                    "name, [model], [plant], [simulation], [vehicle], [vehicle.<channel>], "
+                    "[[scenario]], [objective], [uncertainty]");
+    p_.path = reader_.Source();
+    ReadName();
+    ReadParameters("model", p_.setup.model);
+    p_.plant = p_.setup.model;  // [plant] keys default to [model]'s (SPEC 10)
+    ReadParameters("plant", p_.plant);
+    if (const toml::table* t = SectionTable("simulation"))
+      internal::ReadSimulation(Section(reader_, "[simulation] ", *t), p_.setup.sim);
+    ReadVehicle();
+    ReadScenarioSpecs();
+    ReadObjective();
+    ReadUncertainty();
+    Expand();
+    return std::move(p_);
+  }
+
+ private:
+  const toml::table* SectionTable(std::string_view name) const {
+    return root_.SubTable(name, "[" + std::string(name) + "]");
+  }
+
+  void ReadName() {
+    if (const auto name = root_.String("name")) {
+      if (name->empty()) root_.Fail("name", "must not be empty");
+      p_.name = *name;
+    } else {
+      p_.name = std::filesystem::path(reader_.Source()).stem().string();
+    }
+  }
+
+  /// [model] or [plant]: section 1's keys (> 0; Jr >= 0: no gyroscopic effect is a valid
+  /// vehicle), omega_max > 0, motor_tau >= 0.
+  void ReadParameters(const char* section, VehicleParameters& out) {
+    const toml::table* t = SectionTable(section);
+    if (!t) return;
+    const Section s(reader_, "[" + std::string(section) + "] ", *t);
+    const std::vector<std::string> keys = ParameterKeys();
+    s.AllowOnly(keys);
+    for (const std::string& key : keys) {
+      double* slot = ParameterSlot(out, key);
+      const bool may_be_zero = key == "Jr" || key == "motor_tau";
+      if (const auto x = may_be_zero ? s.NonNegative(key) : s.Positive(key)) *slot = *x;
+    }
+  }
+
+  void ReadVehicle() {
+    const toml::table* t = SectionTable("vehicle");
+    if (!t)
+      reader_.Fail(0, "[vehicle]", "missing (a vehicle problem needs [vehicle.roll], "
+                                   "[vehicle.pitch], [vehicle.yaw], [vehicle.altitude])");
+    const Section s(reader_, "[vehicle] ", *t);
+    std::vector<std::string> allowed{"rotors"};
+    for (int c = 0; c < kVehicleChannels; ++c) allowed.push_back(ChannelKey(c));
+    s.AllowOnly(allowed, "rotors, or a channel table [vehicle.roll], [vehicle.pitch], "
+                         "[vehicle.yaw], [vehicle.altitude]");
+    if (const auto r = s.Choice<RotorMode>("rotors", RotorModeFromString, RotorModeNames()))
+      p_.setup.rotors = *r;
+    for (int c = 0; c < kVehicleChannels; ++c) {
+      const std::string name = "[vehicle." + ChannelKey(c) + "]";
+      const toml::table* ct = s.SubTable(ChannelKey(c), name);
+      if (!ct) {
+        // An implicit [vehicle] (only [vehicle.x] headers written) has no line of its own: name
+        // the first channel table's.
+        int line = internal::LineOf(*t);
+        for (const auto& [k, v] : *t)
+          if (line <= 0) line = internal::LineOf(v);
+        reader_.Fail(line, name,
+                     "missing: a vehicle needs all four channels [vehicle.roll], "
+                     "[vehicle.pitch], [vehicle.yaw], [vehicle.altitude], each with its "
+                     "[vehicle.<channel>.gains]");
+      }
+      ReadChannel(c, Section(reader_, name + " ", *ct));
+    }
+  }
+
+  void ReadChannel(int c, const Section& s) {
+    const std::string name = "vehicle." + ChannelKey(c);
+    s.AllowOnly({"F", "Fplus", "reference", "gains", "search"},
+                "F, Fplus, reference, [" + name + ".gains], [" + name + ".search]");
+    VehicleChannel& ch = p_.setup.channels[c];
+    if (const auto F = internal::ReadF(s)) ch.F = *F;
+    if (const auto Fp = s.Pair("Fplus")) ch.Fplus = *Fp;
+    ch.reference = Reference::Step(internal::PaperStep(kVehicleChannelOrder[c]));
+    if (const toml::node* r = s.Find("reference"))
+      ch.reference = internal::ReadReference(reader_, *r, s.Key("reference"));
+    const toml::table* g = s.SubTable("gains", "[" + name + ".gains]");
+    if (!g)
+      reader_.Fail(s.LineOf("gains"), "[" + name + ".gains]",
+                   "missing [" + name +
+                       ".gains]: the baseline gains delta1, delta2, K, L, Gamma are required");
+    p_.baseline.channel[c] = internal::ReadGains(Section(reader_, "[" + name + ".gains] ", *g));
+    if (const toml::table* b = s.SubTable("search", "[" + name + ".search]"))
+      p_.search[c] = internal::ReadSearch(Section(reader_, "[" + name + ".search] ", *b),
+                                          p_.baseline.channel[c].Gamma.size(),
+                                          "[" + name + ".gains] Gamma");
+  }
+
+  void ReadScenarioSpecs() {
+    const toml::node* n = root_.Find("scenario");
+    const std::string what =
+        "an empty scenario list (add at least one [[scenario]]; one without channel tables is "
+        "a rollout with d = 0)";
+    if (!n) reader_.Fail(0, "[[scenario]]", what);
+    if (n->is_table())
+      reader_.Fail(*n, "[[scenario]]",
+                   "must be an array of tables: write [[scenario]], not [scenario]");
+    const toml::array& list = reader_.Array(*n, "[[scenario]]", "an array of tables");
+    if (list.empty()) reader_.Fail(*n, "[[scenario]]", what);
+    std::int64_t total = 0;
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string prefix = "[[scenario]] #" + std::to_string(i + 1) + " ";
+      if (!list[i].is_table())
+        reader_.Fail(list[i], prefix.substr(0, prefix.size() - 1),
+                     "must be a table (got " + TypeName(list[i]) + ")");
+      const Section s(reader_, prefix, *list[i].as_table());
+      VehicleScenarioSpec spec = ReadScenarioSpec(s);
+      total += spec.count;
+      if (total > kMaxVehicleRollouts)
+        s.Fail("count", "the scenarios add up to " + std::to_string(total) +
+                            " rollouts, more than the " + std::to_string(kMaxVehicleRollouts) +
+                            " allowed");
+      p_.scenario_specs.push_back(std::move(spec));
+    }
+  }
+
+  VehicleScenarioSpec ReadScenarioSpec(const Section& s) const {
+    std::vector<std::string> allowed;
+    for (int c = 0; c < kVehicleChannels; ++c) allowed.push_back(ChannelKey(c));
+    allowed.emplace_back("count");
+    allowed.emplace_back("seed");
+    s.AllowOnly(allowed, "roll, pitch, yaw, altitude (each { family = ..., its parameters }), "
+                         "count, seed");
+    VehicleScenarioSpec spec;
+    spec.line = internal::LineOf(s.Table());
+    for (int c = 0; c < kVehicleChannels; ++c) {
+      const std::string key = ChannelKey(c);
+      const toml::node* n = s.Find(key);
+      if (!n) continue;
+      if (!n->is_table())
+        s.Fail(key, "must be a table { family = ..., its parameters } (got " + TypeName(*n) +
+                        ")");
+      const Section cs(reader_, s.Key(key) + ".", *n->as_table());
+      for (const char* k : {"count", "seed"})
+        if (cs.Find(k))
+          cs.Fail(k, "belongs to the [[scenario]] itself (it draws every channel's ranges "
+                     "together), not to one channel");
+      spec.channel[c] = internal::ReadScenario(cs);
+    }
+    if (const auto count = s.Integer("count")) {
+      if (*count < 1 || *count > kMaxVehicleRollouts)
+        s.Fail("count", "must be in 1.." + std::to_string(kMaxVehicleRollouts) + " (got " +
+                            std::to_string(*count) + ")");
+      spec.count = static_cast<int>(*count);
+    }
+    if (const auto seed = s.Integer("seed")) {
+      if (*seed < 0) s.Fail("seed", "must be >= 0 (got " + std::to_string(*seed) + ")");
+      spec.seed = static_cast<std::uint64_t>(*seed);
+    }
+    return spec;
+  }
+
+  void ReadObjective() {
+    VehicleObjective& o = p_.objective;
+    const toml::table* t = SectionTable("objective");
+    if (!t) {
+      for (Objective& oc : o.channel) oc.normalize = o.normalize;  // the vehicle's default
+      return;
+    }
+    const Section s(reader_, "[objective] ", *t);
+    const std::vector<std::string>& metrics = Metrics::Names();
+    std::vector<std::string> allowed = metrics;
+    for (const char* k : {"aggregate", "normalize", "u_max_limit", "tv_limit", "rotor_sat_limit"})
+      allowed.emplace_back(k);
+    for (int c = 0; c < kVehicleChannels; ++c) allowed.push_back(ChannelKey(c));
+    s.AllowOnly(allowed, "a metric (" + Join(metrics) +
+                             ") or aggregate, normalize, u_max_limit, tv_limit, "
+                             "rotor_sat_limit, or a channel table [objective.roll], ...");
+    Objective all;
+    if (auto w = internal::ReadWeights(s, *t, "[objective]")) all.weights = std::move(*w);
+    all.u_max_limit = internal::ReadLimit(s, "u_max_limit");
+    all.tv_limit = internal::ReadLimit(s, "tv_limit");
+    if (const auto a = s.Choice<Aggregate>("aggregate", internal::AggregateFromString,
+                                           internal::AggregateNames()))
+      o.aggregate = *a;
+    if (const auto n = s.Choice<Normalize>("normalize", internal::NormalizeFromString,
+                                           internal::NormalizeNames()))
+      o.normalize = *n;
+    o.rotor_sat_limit = ReadRotorSatLimit(s);
+    for (int c = 0; c < kVehicleChannels; ++c) {
+      Objective& oc = o.channel[c];
+      oc = all;
+      const std::string name = "[objective." + ChannelKey(c) + "]";
+      const toml::table* ct = s.SubTable(ChannelKey(c), name);
+      if (!ct) continue;
+      const Section cs(reader_, name + " ", *ct);
+      std::vector<std::string> callowed = metrics;
+      callowed.emplace_back("u_max_limit");
+      callowed.emplace_back("tv_limit");
+      cs.AllowOnly(callowed, "a metric (" + Join(metrics) + ") or u_max_limit, tv_limit");
+      if (auto w = internal::ReadWeights(cs, *ct, name)) oc.weights = std::move(*w);
+      if (cs.Find("u_max_limit")) oc.u_max_limit = internal::ReadLimit(cs, "u_max_limit");
+      if (cs.Find("tv_limit")) oc.tv_limit = internal::ReadLimit(cs, "tv_limit");
+    }
+    for (Objective& oc : o.channel) {
+      oc.aggregate = o.aggregate;
+      oc.normalize = o.normalize;
+    }
+  }
+
+  /// A share of saturated samples in [0, 1], or "baseline".
+  Limit ReadRotorSatLimit(const Section& s) const {
+    const char* key = "rotor_sat_limit";
+    const toml::node* n = s.Find(key);
+    if (!n) return {};
+    const std::string expected = "a share of samples in [0, 1] or \"baseline\"";
+    if (const auto* str = n->as_string()) {
+      if (str->get() != "baseline")
+        s.Fail(key, "must be " + expected + " (got \"" + str->get() + "\")");
+      return {Limit::Kind::kBaseline, 0.0};
+    }
+    if (!n->is_number()) s.Fail(key, "must be " + expected + " (got " + TypeName(*n) + ")");
+    const double x = reader_.Number(*n, s.Key(key));
+    if (!(x >= 0.0 && x <= 1.0)) s.Fail(key, "must be " + expected + " (got " + Show(x) + ")");
+    return {Limit::Kind::kValue, x};
+  }
+
+  void ReadUncertainty() {
+    const toml::table* t = SectionTable("uncertainty");
+    if (!t) return;
+    const Section s(reader_, "[uncertainty] ", *t);
+    std::vector<std::string> allowed = UncertainKeys();
+    allowed.emplace_back("count");
+    allowed.emplace_back("seed");
+    s.AllowOnly(allowed, "a [plant] key (" + Join(UncertainKeys()) + "), count, seed");
+    ParameterUncertainty u;
+    for (const std::string& key : UncertainKeys()) {
+      if (key == "motor_tau" || !s.Find(key)) continue;
+      const double w = *s.NonNegative(key);
+      // A relative half-width >= 1 would draw a mass, inertia, ... <= 0.
+      if (w >= 1.0)
+        s.Fail(key, "a relative half-width must be < 1 (" + key + " is drawn in " + key +
+                        " (1 +- w) and must stay > 0), got " + Show(w));
+      if (w > 0.0) u.relative.emplace_back(key, w);
+    }
+    if (const toml::node* n = s.Find("motor_tau")) {
+      const double tau = p_.plant.motor_tau;
+      Range r;
+      if (n->is_array()) {
+        r = reader_.RangeOf(*n, s.Key("motor_tau"));
+        if (r.lo < 0.0)
+          s.Fail("motor_tau", "an absolute range [lo, hi] [s] with lo >= 0, got [" +
+                                  Show(r.lo) + ", " + Show(r.hi) + "]");
+      } else {
+        const double w = *s.NonNegative("motor_tau");
+        if (tau - w < 0.0)
+          s.Fail("motor_tau", "an absolute half-width [s] around [plant] motor_tau = " +
+                                  Show(tau) + " must be <= it (a rotor lag is >= 0), got " +
+                                  Show(w));
+        r = {tau - w, tau + w};
+      }
+      if (!r.IsPoint()) u.motor_tau = r;
+    }
+    const auto count = s.Integer("count");
+    if (!count) s.Fail("count", "missing (required: the number of plants to draw)");
+    if (*count < 1 || *count > kMaxVehicleRollouts)
+      s.Fail("count", "must be in 1.." + std::to_string(kMaxVehicleRollouts) + " (got " +
+                          std::to_string(*count) + ")");
+    u.count = static_cast<int>(*count);
+    std::int64_t scenarios = 0;
+    for (const VehicleScenarioSpec& spec : p_.scenario_specs) scenarios += spec.count;
+    if (scenarios * *count > kMaxVehicleRollouts)
+      s.Fail("count", std::to_string(*count) + " plants x " + std::to_string(scenarios) +
+                          " scenarios = " + std::to_string(scenarios * *count) +
+                          " rollouts, more than the " + std::to_string(kMaxVehicleRollouts) +
+                          " allowed");
+    if (const auto seed = s.Integer("seed")) {
+      if (*seed < 0) s.Fail("seed", "must be >= 0 (got " + std::to_string(*seed) + ")");
+      u.seed = static_cast<std::uint64_t>(*seed);
+    }
+    p_.uncertainty = std::move(u);
+  }
+
+  /// The sizes were checked while reading; now the lists are built.
+  void Expand() {
+    for (const VehicleScenarioSpec& spec : p_.scenario_specs)
+      for (VehicleScenario& s : SampleVehicleScenarios(spec)) p_.scenarios.push_back(s);
+    p_.plants = p_.uncertainty ? DrawPlants(p_.plant, *p_.uncertainty)
+                               : std::vector<VehicleParameters>{p_.plant};
+  }
+
+  ValueReader reader_;
+  Section root_;
+  VehicleProblem p_;
+};
+
+}  // namespace
+
+std::string_view ToString(RotorMode r) {
+  for (const auto& [v, s] : kRotorModes)
+    if (v == r) return s;
+  return "?";
+}
+
+std::optional<RotorMode> RotorModeFromString(std::string_view s) {
+  for (const auto& [v, n] : kRotorModes)
+    if (n == s) return v;
+  return std::nullopt;
+}
+
+const std::vector<std::string>& UncertainKeys() {
+  static const std::vector<std::string> keys = ParameterKeys();
+  return keys;
+}
+
+std::vector<VehicleParameters> DrawPlants(const VehicleParameters& nominal,
+                                          const ParameterUncertainty& u) {
+  std::vector<VehicleParameters> out;
+  if (u.count < 1) return out;
+  out.reserve(static_cast<std::size_t>(u.count));
+  SplitMix64 rng(u.seed);
+  VehicleParameters base = nominal;  // ParameterSlot reads the nominal values through it
+  for (int i = 0; i < u.count; ++i) {
+    VehicleParameters p = nominal;
+    for (const std::string& key : UncertainKeys()) {
+      if (key == "motor_tau") {
+        if (u.motor_tau) p.motor_tau = u.motor_tau->lo + (u.motor_tau->hi - u.motor_tau->lo) *
+                                                             rng.Uniform();
+        continue;
+      }
+      for (const auto& [k, w] : u.relative) {
+        if (k != key || w == 0.0) continue;
+        double* slot = ParameterSlot(p, key);
+        *slot = *ParameterSlot(base, key) * (1.0 + w * (2.0 * rng.Uniform() - 1.0));
+      }
+    }
+    out.push_back(p);
+  }
+  return out;
+}
+
+std::vector<VehicleScenario> SampleVehicleScenarios(const VehicleScenarioSpec& spec) {
+  std::vector<VehicleScenario> out(static_cast<std::size_t>(spec.count));
+  SplitMix64 seeds(spec.seed);
+  for (int c = 0; c < kVehicleChannels; ++c) {
+    const std::uint64_t seed = seeds.Next();  // drawn for every channel, so c's stream is fixed
+    if (!spec.channel[c]) continue;
+    ScenarioSpec s = *spec.channel[c];
+    s.count = spec.count;
+    s.seed = seed;
+    const std::vector<Disturbance> d = SampleScenarios(s);
+    for (std::size_t i = 0; i < out.size(); ++i) out[i].channel[c] = d[i];
+  }
+  return out;
+}
+
+Problem VehicleProblem::ChannelView(int c) const {
+  Problem p;
+  p.name = name + "/" + std::string(ToString(kVehicleChannelOrder[c]));
+  p.path = path;
+  p.params = setup.model.body;
+  p.channel = kVehicleChannelOrder[c];
+  p.F = setup.channels[c].F;
+  p.Fplus = setup.channels[c].Fplus;
+  p.reference = setup.channels[c].reference;
+  p.sim = setup.sim;
+  for (const VehicleScenarioSpec& s : scenario_specs)
+    if (s.channel[c]) p.scenario_specs.push_back(*s.channel[c]);
+  for (const VehicleScenario& s : scenarios) p.scenarios.push_back(s.channel[c].value_or(Disturbance{}));
+  p.baseline = baseline.channel[c];
+  if (search[c]) p.search = *search[c];
+  p.objective = objective.channel[c];
+  return p;
+}
+
+VehicleProblem ParseVehicleProblem(const std::string& toml_text, const std::string& source) {
+  const toml::table root = internal::ParseToml(toml_text, source);
+  return VehicleParser(source, root).Parse();
+}
+
+VehicleProblem LoadVehicleProblem(const std::string& path) {
+  return ParseVehicleProblem(internal::ReadProblemText(path), path);
+}
+
+AnyProblem ParseAnyProblem(const std::string& toml_text, const std::string& source) {
+  const toml::table root = internal::ParseToml(toml_text, source);
+  if (root.contains("vehicle")) return VehicleParser(source, root).Parse();
+  return ParseProblem(toml_text, source);
+}
+
+AnyProblem LoadAnyProblem(const std::string& path) {
+  return ParseAnyProblem(internal::ReadProblemText(path), path);
+}
+
+}  // namespace dobtc
