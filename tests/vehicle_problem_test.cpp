@@ -6,6 +6,7 @@
 
 #include "dobtc/vehicle_problem.hpp"
 
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -495,6 +496,40 @@ TEST(VehicleReferenceCases, EveryTomlTextParses) {
   EXPECT_EQ(lag.plant.motor_tau, 0.015);
   EXPECT_EQ(lag.setup.sim.quadrature, Quadrature::kEuler);
   EXPECT_EQ(lag.scenarios[0].channel[2]->family, Family::kChirp);
+}
+
+}  // namespace
+}  // namespace dobtc
+
+namespace dobtc {
+namespace {
+
+TEST(VehicleProblemFile, EveryShippedVehicleProblemParses) {
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(std::string(DOBTC_SOURCE_DIR) +
+                                                           "/problems/vehicle")) {
+    if (e.path().extension() != ".toml") continue;
+    SCOPED_TRACE(e.path().string());
+    const VehicleProblem p = LoadVehicleProblem(e.path().string());
+    EXPECT_TRUE(std::holds_alternative<VehicleProblem>(LoadAnyProblem(e.path().string())));
+    EXPECT_FALSE(p.scenarios.empty());
+    ++n;
+  }
+  EXPECT_GE(n, 10);  // 8 paper-gains problems, hover-turn, robust-hover-turn
+  const VehicleProblem robust = LoadVehicleProblem(std::string(DOBTC_SOURCE_DIR) +
+                                                   "/problems/vehicle/robust-hover-turn.toml");
+  ASSERT_EQ(robust.plants.size(), 8u);
+  EXPECT_EQ(robust.RolloutCount(), 16u);
+  for (const VehicleParameters& q : robust.plants) {
+    EXPECT_GE(q.motor_tau, 0.02);
+    EXPECT_LT(q.motor_tau, 0.04);
+    EXPECT_GE(q.body.m, 0.468 * 0.85);
+    EXPECT_LE(q.body.m, 0.468 * 1.15);
+  }
+  const VehicleProblem paper = LoadVehicleProblem(std::string(DOBTC_SOURCE_DIR) +
+                                                  "/problems/vehicle/paper-parabolic-sat.toml");
+  EXPECT_EQ(paper.setup.channels[3].reference.value, -25.0);  // the paper's 25 m, as a climb
+  EXPECT_EQ(paper.baseline.channel[0].L, 50.0);               // Table 2, parabolic, sat
 }
 
 }  // namespace
