@@ -52,6 +52,9 @@ add_library(dobtc
   src/internal/problem_reader.cpp
   src/vehicle_problem.cpp
   src/vehicle_json.cpp
+  src/vehicle_runs.cpp
+  src/vehicle_stability.cpp
+  src/vehicle_objective.cpp
   src/rollout.cpp
   src/batch.cpp
   src/vehicle_system.cpp
@@ -90,6 +93,8 @@ add_executable(dobtc_cli
   src/cli/main.cpp
   src/cli/simulate_command.cpp
   src/cli/tables.cpp
+  src/cli/vehicle_commands.cpp
+  src/cli/vehicle_tune_command.cpp
   src/cli/check_command.cpp
   src/cli/tune_command.cpp
   src/cli/bench_command.cpp

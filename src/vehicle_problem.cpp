@@ -284,6 +284,9 @@ class VehicleParser {
     const toml::table* t = SectionTable("uncertainty");
     if (!t) return;
     const Section s(reader_, "[uncertainty] ", *t);
+    if (s.Find("omega_max"))
+      s.Fail("omega_max", "has no effect: SPEC 10 clips the rotors at [model] omega_max (the "
+                          "controller's own allocation limit), not the plant's");
     std::vector<std::string> allowed = UncertainKeys();
     allowed.emplace_back("count");
     allowed.emplace_back("seed");
@@ -364,7 +367,12 @@ std::optional<RotorMode> RotorModeFromString(std::string_view s) {
 }
 
 const std::vector<std::string>& UncertainKeys() {
-  static const std::vector<std::string> keys = ParameterKeys();
+  static const std::vector<std::string> keys = [] {
+    std::vector<std::string> k;
+    for (const std::string& key : ParameterKeys())
+      if (key != "omega_max") k.push_back(key);  // no effect on the plant (SPEC 10)
+    return k;
+  }();
   return keys;
 }
 

@@ -291,6 +291,8 @@ TEST(VehicleProblemErrors, UncertaintyHalfWidthOfOneOrMoreOnAPositiveParameter) 
               36, "[uncertainty] motor_tau", "with lo >= 0");
   ExpectError(Vehicle(kOneScenario + "[uncertainty]\nmass = 0.1\ncount = 4\n"), 36,
               "[uncertainty] mass", "unknown key (expected a [plant] key (m, g,");
+  ExpectError(Vehicle(kOneScenario + "[uncertainty]\nomega_max = 0.1\ncount = 4\n"), 36,
+              "[uncertainty] omega_max", "has no effect: SPEC 10 clips the rotors at [model]");
   ExpectError(Vehicle(kOneScenario + "[uncertainty]\nm = 0.1\n"), 35, "[uncertainty] count",
               "missing (required");
 }

@@ -24,7 +24,8 @@
 ///                                channels' metrics have different units), rotor_sat_limit
 ///                                (a number in [0, 1] or "baseline"), and [objective.<ch>] with
 ///                                that channel's own weights, u_max_limit, tv_limit
-///   [uncertainty]                relative half-widths of any [plant] key (m = 0.15: m drawn in
+///   [uncertainty]                relative half-widths of any [plant] key but omega_max (SPEC 10
+///                                clips at [model]'s) (m = 0.15: m drawn in
 ///                                m (1 +- 0.15)); motor_tau absolute (a half-width or [lo, hi]);
 ///                                count, seed. Every scenario is run on every drawn plant.
 
@@ -63,7 +64,8 @@ struct ParameterUncertainty {
   std::uint64_t seed = 1;
 };
 
-/// The [plant] keys [uncertainty] can vary, in draw order.
+/// The [plant] keys [uncertainty] can vary, in draw order: all but omega_max, which SPEC 10
+/// takes from [model] (the allocation's clip), so a plant draw of it would change nothing.
 const std::vector<std::string>& UncertainKeys();
 
 /// Draws `u.count` plants around `nominal`: for each plant, each key of UncertainKeys() with a

@@ -16,10 +16,12 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
+#include "cli/vehicle_commands.hpp"
 #include "dobtc/errors.hpp"
 #include "dobtc/json_io.hpp"
 #include "dobtc/problem.hpp"
 #include "dobtc/stability.hpp"
+#include "dobtc/vehicle_problem.hpp"
 
 namespace dobtc::cli {
 namespace {
@@ -265,11 +267,29 @@ std::string Markdown(const CheckArgs& a, const std::vector<Checked>& rows) {
 int RunCheck(const CheckArgs& a) {
   if (a.json == "-" && a.markdown == "-")
     throw InputError("--json/--markdown", 0, "", "only one of them can be - (stdout)");
+  // All inputs first: exit 2 before any output. Vehicle problems (a [vehicle] table) are
+  // checked on their own (per channel C1-C5, D1, D2; C6 on the vehicle).
+  std::vector<AnyProblem> loaded;
+  std::size_t vehicles = 0;
+  for (const std::string& path : a.problems) {
+    loaded.push_back(LoadAnyProblem(path));
+    vehicles += std::holds_alternative<VehicleProblem>(loaded.back()) ? 1 : 0;
+  }
+  if (vehicles > 0) {
+    if (vehicles != loaded.size())
+      throw InputError("check", 0, "", "give vehicle problems and channel problems to separate "
+                                       "check commands (their gains files differ)");
+    if (!a.markdown.empty())
+      throw InputError("--markdown", 0, "", "is for channel problems; use --json for vehicles");
+    std::vector<VehicleProblem> problems;
+    for (AnyProblem& p : loaded) problems.push_back(std::get<VehicleProblem>(std::move(p)));
+    return RunVehicleCheck(problems, VehicleCheckArgs{a.gains, a.json, a.threads});
+  }
   const bool gains_given = !a.gains.empty();
   const Gains override_gains = gains_given ? LoadGainsFile(a.gains) : Gains{};
   std::vector<Checked> rows;
-  for (const std::string& path : a.problems) {  // all inputs first: exit 2 before any output
-    Checked c{LoadProblem(path), Gains{}, {}};
+  for (AnyProblem& any : loaded) {
+    Checked c{std::get<Problem>(std::move(any)), Gains{}, {}};
     c.gains = gains_given ? override_gains : c.problem.baseline;
     rows.push_back(std::move(c));
   }
@@ -311,7 +331,9 @@ Command AddCheckCommand(CLI::App& app) {
       "Check each PROBLEM's [gains] (or --gains) against the stability criteria of SPEC 7:\n"
       "C1 observer polynomial Hurwitz (eq. 6 corrected), C2 Gamma_bar > 0, C3 K > (L^2+1)/2,\n"
       "C4 positivity, C5 F+ F = 1, C6 |roll|, |pitch| < pi/2 (simulated), D1 sampled reaching\n"
-      "law, D2 sampled observer spectral radius < 1. Exit 0 if all hold, 1 if any fails.");
+      "law, D2 sampled observer spectral radius < 1. Exit 0 if all hold, 1 if any fails.\n"
+      "A vehicle problem (SPEC 10): C1-C5, D1, D2 per channel, C6 on the coupled vehicle's\n"
+      "trajectories, the rotor saturation share, and what the altitude reference means.");
   sub->add_option("problem", a->problems, "problem file(s) (TOML, SPEC 8)")->required();
   sub->add_option("--gains", a->gains,
                   "gains JSON {delta1, delta2, K, L, Gamma} replacing every problem's [gains]");

@@ -11,11 +11,13 @@
 
 #include "cli/commands.hpp"
 #include "cli/tables.hpp"
+#include "cli/vehicle_commands.hpp"
 #include "dobtc/json_io.hpp"
 #include "dobtc/batch.hpp"
 #include "dobtc/errors.hpp"
 #include "dobtc/problem.hpp"
 #include "dobtc/rollout.hpp"
+#include "dobtc/vehicle_problem.hpp"
 
 namespace dobtc::cli {
 namespace {
@@ -23,6 +25,7 @@ namespace {
 struct SimulateArgs {
   std::string problem, gains, json, trajectory;
   int scenario = 0;
+  int plant = 0;
   long stride = 1;
   int threads = 2;
 };
@@ -39,7 +42,13 @@ std::string TrajectoryCsv(const std::vector<TrajectoryPoint>& traj) {
 }
 
 int RunSimulate(const SimulateArgs& a) {
-  const Problem problem = LoadProblem(a.problem);
+  AnyProblem any = LoadAnyProblem(a.problem);
+  if (const auto* vehicle = std::get_if<VehicleProblem>(&any))
+    return RunVehicleSimulate(*vehicle, VehicleSimulateArgs{a.gains, a.json, a.trajectory,
+                                                            a.scenario, a.plant, a.stride,
+                                                            a.threads});
+  if (a.plant != 0) throw InputError("--plant", 0, "", "only vehicle problems have plant draws");
+  const Problem problem = std::get<Problem>(std::move(any));
   const Gains gains = a.gains.empty() ? problem.baseline : LoadGainsFile(a.gains);
   const LoopSetup setup = problem.Setup();
   if (a.scenario < 0 || a.scenario >= static_cast<int>(problem.scenarios.size()))
@@ -88,13 +97,20 @@ Command AddSimulateCommand(CLI::App& app) {
       "simulate",
       "Simulate every scenario of PROBLEM with its [gains] (or --gains) and print the SPEC 6\n"
       "metrics (ISE, IAE, ITAE, est_rms, effort, u_max, tv_per_s, ss_err). Exit 1 if any\n"
-      "rollout diverges.");
+      "rollout diverges. A vehicle problem (a [vehicle] table, SPEC 10) runs the four channels\n"
+      "together and prints each channel's metrics and the vehicle's rotor_sat_frac and\n"
+      "omega_peak; with [uncertainty], a summary over the plant draws.");
   sub->add_option("problem", a->problem, "problem file (TOML, SPEC 8)")->required();
-  sub->add_option("--gains", a->gains, "gains JSON {delta1, delta2, K, L, Gamma} overriding [gains]");
+  sub->add_option("--gains", a->gains, "gains JSON {delta1, delta2, K, L, Gamma} overriding [gains] (vehicle:\n"
+                  "{\"roll\": {...}, \"pitch\": ..., \"yaw\": ..., \"altitude\": ...})");
   sub->add_option("--json", a->json, "write the metrics as JSON to this file, or - for stdout");
   sub->add_option("--trajectory", a->trajectory,
-                  "write one scenario's trajectory as CSV (t,r,xa,xb,U,d,dhat,zeta)");
+                  "write one scenario's trajectory as CSV (t,r,xa,xb,U,d,dhat,zeta; vehicle: every\n"
+                  "state, the four commands, the rotor speeds, each channel's r, d, dhat)");
   sub->add_option("--scenario", a->scenario, "scenario index for --trajectory")
+      ->capture_default_str();
+  sub->add_option("--plant", a->plant,
+                  "vehicle problems: plant draw index for --trajectory ([uncertainty])")
       ->capture_default_str();
   sub->add_option("--stride", a->stride, "keep every n-th sample in --trajectory")
       ->check(CLI::PositiveNumber)

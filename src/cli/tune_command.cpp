@@ -14,11 +14,13 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
+#include "cli/vehicle_commands.hpp"
 #include "dobtc/errors.hpp"
 #include "dobtc/json_io.hpp"
 #include "dobtc/problem.hpp"
 #include "dobtc/stability.hpp"
 #include "dobtc/tuner.hpp"
+#include "dobtc/vehicle_problem.hpp"
 
 namespace dobtc::cli {
 namespace {
@@ -32,6 +34,7 @@ extern "C" void OnInterrupt(int) {
 
 struct TuneArgs {
   std::string problem, algorithm = "pipeline", out;
+  std::vector<std::string> gains_from;
   long budget = 3000;
   double time_limit = 0;
   std::uint64_t seed = 1;
@@ -82,8 +85,10 @@ int RunTune(const TuneArgs& a) {
     throw InputError("--algorithm", 0, "", "unknown algorithm '" + a.algorithm +
                                                "'; one of:\n" + AlgorithmHelp());
   if (a.budget <= 0) throw InputError("--budget", 0, "", "must be > 0 (evaluations)");
-  const Problem problem = LoadProblem(a.problem);
-  const std::string out_dir = a.out.empty() ? "runs/" + problem.name : a.out;
+  AnyProblem any = LoadAnyProblem(a.problem);
+  const VehicleProblem* vehicle = std::get_if<VehicleProblem>(&any);
+  if (!vehicle && !a.gains_from.empty())
+    throw InputError("--gains-from", 0, "", "is for vehicle problems (a [vehicle] table)");
 
   TuneOptions opt;
   opt.algorithm = *algorithm;
@@ -111,6 +116,16 @@ int RunTune(const TuneArgs& a) {
         last_line = p.elapsed;
       }
     };
+  if (vehicle) {
+    std::signal(SIGINT, OnInterrupt);
+    const int rc = RunVehicleTune(
+        *vehicle, VehicleTuneArgs{a.problem, a.out, a.gains_from, a.budget, a.threads}, opt);
+    std::signal(SIGINT, SIG_DFL);
+    if (!a.quiet && tty) std::fprintf(stderr, "\n");
+    return rc;
+  }
+  const Problem problem = std::get<Problem>(std::move(any));
+  const std::string out_dir = a.out.empty() ? "runs/" + problem.name : a.out;
   std::signal(SIGINT, OnInterrupt);
   const TuneSummary s = Tune(problem, opt);
   std::signal(SIGINT, SIG_DFL);
@@ -119,6 +134,7 @@ int RunTune(const TuneArgs& a) {
   nlohmann::ordered_json j;
   j["problem"] = problem.name;
   j["problem_file"] = problem.path;
+  j["channel"] = std::string(ToString(problem.channel));  // for tune --gains-from (vehicles)
   j["algorithm"] = s.algorithm;
   j["seed"] = s.seed;
   j["threads"] = a.threads;
@@ -172,6 +188,10 @@ Command AddTuneCommand(CLI::App& app) {
       "hurwitz = C1, C4, none; D1 and D2 always) and the u_max / tv limits. Writes\n"
       "DIR/gains.json (readable by --gains), DIR/summary.json and DIR/history.csv, atomically.\n"
       "Exit 1 if no feasible point was found. Ctrl-C stops and writes the best point so far.\n"
+      "A vehicle problem (SPEC 10) searches every channel's [vehicle.<ch>.search] together on\n"
+      "the coupled vehicle (objective summed over channels, normalised per channel and\n"
+      "rollout by the baseline, over scenarios x [uncertainty] plants) and writes the vehicle\n"
+      "gains form {\"roll\": {...}, ...}.\n"
       "Algorithms:\n" + AlgorithmHelp());
   sub->add_option("problem", a->problem, "problem file (TOML, SPEC 8)")->required();
   sub->add_option("--algorithm", a->algorithm, "search method (see above)")->capture_default_str();
@@ -186,6 +206,10 @@ Command AddTuneCommand(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--out", a->out, "output directory (default runs/<problem name>)");
   sub->add_flag("--quiet", a->quiet, "no progress line on stderr");
+  sub->add_option("--gains-from", a->gains_from,
+                  "vehicle problems: start from these tune output directories (one per\n"
+                  "channel, each DIR/gains.json with the channel its summary.json names) or\n"
+                  "vehicle gains files; channels not given start from the file's gains");
   return {sub, [a] { return RunTune(*a); }};
 }
 

@@ -1,0 +1,44 @@
+#pragma once
+/// \file vehicle_runs.hpp
+/// The rollouts a vehicle problem asks for (SPEC 10): every gain set x scenario x plant draw,
+/// on the vehicle kernel's batch path; one recorded trajectory; and the summary of a Monte
+/// Carlo draw over plants (mean, worst, the share that diverged or broke C6).
+
+#include <array>
+#include <vector>
+
+#include "dobtc/vehicle.hpp"
+#include "dobtc/vehicle_problem.hpp"
+#include "dobtc/vehicle_rollout.hpp"
+
+namespace dobtc {
+
+/// Every (gain set g, scenario s, plant p) of `problem`: result[(g * S + s) * P + p], with
+/// S = problem.scenarios.size(), P = problem.plants.size(). Bit-identical for any `threads`.
+std::vector<VehicleMetrics> SimulateVehicleProblem(const VehicleProblem& problem,
+                                                   const std::vector<VehicleGains>& gains,
+                                                   int threads);
+
+/// Simulates scenario `scenario` on plant `plant` with `gains`, recording every `stride`-th
+/// sample into `trajectory`; returns the rollout's metrics.
+VehicleMetrics SimulateVehicleTrajectory(const VehicleProblem& problem, const VehicleGains& gains,
+                                         std::size_t scenario, std::size_t plant, long stride,
+                                         std::vector<VehicleTrajectoryPoint>* trajectory);
+
+/// C6 (Assumption 3) on a vehicle rollout: |roll|, |pitch| < pi/2 throughout, not diverged.
+bool HoldsC6(const VehicleMetrics& m);
+
+/// Summary of the rollouts of one gain set over scenarios x plants: means and worst values over
+/// the rollouts that did not diverge, and how many diverged or broke C6.
+struct VehicleDrawSummary {
+  long rollouts = 0;
+  long diverged = 0;
+  long c6_broken = 0;   ///< diverged, or max |roll| or |pitch| >= pi/2
+  std::array<Metrics, kVehicleChannels> mean{}, worst{};  ///< worst = largest value
+  double rotor_sat_mean = 0, rotor_sat_worst = 0;
+  double omega_peak_mean = 0, omega_peak_worst = 0;
+  double attitude_worst = 0;  ///< largest max(|roll|, |pitch|) [rad]
+};
+VehicleDrawSummary SummariseDraws(const std::vector<VehicleMetrics>& rollouts);
+
+}  // namespace dobtc

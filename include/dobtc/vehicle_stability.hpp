@@ -1,0 +1,37 @@
+#pragma once
+/// \file vehicle_stability.hpp
+/// `check` on a vehicle problem (SPEC 7, 10): per channel the criteria that need no simulation
+/// (C1-C5, D1, D2, from each channel's gains on its decoupled view, stability.hpp's code), and
+/// C6 (Assumption 3) on the vehicle's own trajectories over every scenario x plant, plus the
+/// rotor saturation share and what the altitude reference means (h is positive downwards).
+
+#include <array>
+#include <string>
+
+#include "dobtc/stability.hpp"
+#include "dobtc/vehicle_problem.hpp"
+#include "dobtc/vehicle_runs.hpp"
+
+namespace dobtc {
+
+struct VehicleStabilityReport {
+  std::array<StabilityReport, kVehicleChannels> channel;  ///< C1-C5, D1, D2 each
+  Criterion c6;                  ///< max |roll|, |pitch| < pi/2 over every vehicle rollout
+  VehicleDrawSummary draws;      ///< the rollouts C6 read (saturation share, omega peak, ...)
+  std::string altitude_note;     ///< AltitudeReferenceNote of the problem's altitude reference
+  bool AllHold() const;
+};
+
+/// C6 from vehicle rollouts (value = the largest max(|roll|, |pitch|) [rad], margin pi/2 - it;
+/// -inf if a rollout diverged).
+Criterion VehicleAttitudeCriterion(const std::vector<VehicleMetrics>& rollouts,
+                                   const VehicleProblem& problem);
+
+/// Says plainly whether the altitude reference climbs or descends (SPEC 10: eq. (1) as printed
+/// has x8' = g - (U_h/m) cos x1 cos x3, so h is positive downwards and h = +25 m is a descent).
+std::string AltitudeReferenceNote(const Reference& r);
+
+VehicleStabilityReport CheckVehicle(const VehicleProblem& problem, const VehicleGains& gains,
+                                    int threads);
+
+}  // namespace dobtc

@@ -1,0 +1,327 @@
+// dobtc simulate / check on a vehicle problem (SPEC 10).
+
+#include "cli/vehicle_commands.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/commands.hpp"
+#include "dobtc/errors.hpp"
+#include "dobtc/json_io.hpp"
+#include "dobtc/vehicle_json.hpp"
+#include "dobtc/vehicle_runs.hpp"
+#include "dobtc/vehicle_stability.hpp"
+
+namespace dobtc::cli {
+namespace {
+
+std::string ChannelName(int c) { return std::string(ToString(kVehicleChannelOrder[c])); }
+
+std::string Num(double x, const char* fmt = "%.6g") {
+  if (std::isnan(x)) return "nan";
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, fmt, x);
+  return buf;
+}
+
+std::string Header(const VehicleProblem& p) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "%s: vehicle (SPEC 10), %s rotors, %s, %s quadrature, h = %g s, T = %g s; "
+                "%zu scenario(s) x %zu plant(s)\n",
+                p.name.c_str(), std::string(ToString(p.setup.rotors)).c_str(),
+                std::string(ToString(p.setup.sim.switch_function)).c_str(),
+                std::string(ToString(p.setup.sim.quadrature)).c_str(), p.setup.sim.h,
+                p.setup.sim.T, p.scenarios.size(), p.plants.size());
+  return buf;
+}
+
+std::string ScenarioLine(const VehicleScenario& s) {
+  std::string out;
+  for (int c = 0; c < kVehicleChannels; ++c)
+    if (s.channel[c])
+      out += (out.empty() ? "" : ", ") + ChannelName(c) + " " +
+             std::string(ToString(s.channel[c]->family));
+  return out.empty() ? "no disturbance" : out;
+}
+
+constexpr const char* kMetricHeader =
+    "  %-14s %11s %11s %11s %11s %11s %11s %11s %11s\n";
+constexpr const char* kMetricRow =
+    "  %-14s %11.4e %11.4e %11.4e %11.4e %11.4e %11.4e %11.4e %11.4e\n";
+
+std::string MetricRows(const std::array<Metrics, kVehicleChannels>& m, const char* suffix = "") {
+  std::string out;
+  char buf[512];
+  for (int c = 0; c < kVehicleChannels; ++c) {
+    const Metrics& x = m[c];
+    std::snprintf(buf, sizeof buf, kMetricRow, (ChannelName(c) + suffix).c_str(), x.ISE, x.IAE,
+                  x.ITAE, x.est_rms, x.effort, x.u_max, x.tv_per_s, x.ss_err);
+    out += buf;
+  }
+  return out;
+}
+
+std::string MetricHeader() {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, kMetricHeader, "channel", "ISE", "IAE", "ITAE", "est_rms",
+                "effort", "u_max", "tv_per_s", "ss_err");
+  return buf;
+}
+
+std::string RolloutTable(const VehicleMetrics& m) {
+  if (m.diverged) return "  DIVERGED at t = " + Num(m.diverged_at, "%.4f") + " s\n";
+  std::string out = MetricHeader() + MetricRows(m.channel);
+  out += "  vehicle: rotor_sat_frac " + Num(m.rotor_sat_frac, "%.4f") + ", omega_peak " +
+         Num(m.omega_peak, "%.1f") + " rad/s, max |roll| " + Num(m.roll_max_abs, "%.4f") +
+         " rad, max |pitch| " + Num(m.pitch_max_abs, "%.4f") + " rad (C6 " +
+         (HoldsC6(m) ? "holds" : "BROKEN") + ")\n";
+  return out;
+}
+
+}  // namespace
+
+nlohmann::ordered_json DrawSummaryJson(const VehicleDrawSummary& s) {
+  nlohmann::ordered_json j;
+  j["rollouts"] = s.rollouts;
+  j["diverged"] = s.diverged;
+  j["c6_broken"] = s.c6_broken;
+  j["diverged_share"] = s.rollouts ? static_cast<double>(s.diverged) / s.rollouts : 0.0;
+  j["c6_broken_share"] = s.rollouts ? static_cast<double>(s.c6_broken) / s.rollouts : 0.0;
+  for (int c = 0; c < kVehicleChannels; ++c) {
+    j["channels"][ChannelName(c)]["mean"] = MetricsToJson(s.mean[c]);
+    j["channels"][ChannelName(c)]["worst"] = MetricsToJson(s.worst[c]);
+  }
+  j["vehicle"]["rotor_sat_frac"] = {{"mean", s.rotor_sat_mean}, {"worst", s.rotor_sat_worst}};
+  j["vehicle"]["omega_peak"] = {{"mean", s.omega_peak_mean}, {"worst", s.omega_peak_worst}};
+  j["vehicle"]["attitude_worst"] = s.attitude_worst;
+  return j;
+}
+
+namespace {
+
+std::string SummaryTable(const VehicleDrawSummary& s) {
+  std::string out = "  over " + std::to_string(s.rollouts) + " rollouts (scenarios x plants): " +
+                    std::to_string(s.diverged) + " diverged (" +
+                    Num(100.0 * static_cast<double>(s.diverged) / static_cast<double>(s.rollouts), "%.1f") +
+                    "%), " + std::to_string(s.c6_broken) + " broke C6 (" +
+                    Num(100.0 * static_cast<double>(s.c6_broken) / static_cast<double>(s.rollouts), "%.1f") +
+                    "%)\n";
+  if (s.diverged == s.rollouts) return out;
+  out += "  the rest: mean and worst of each metric\n" + MetricHeader();
+  out += MetricRows(s.mean, " mean");
+  out += MetricRows(s.worst, " worst");
+  out += "  vehicle: rotor_sat_frac mean " + Num(s.rotor_sat_mean, "%.4f") + ", worst " +
+         Num(s.rotor_sat_worst, "%.4f") + "; omega_peak mean " + Num(s.omega_peak_mean, "%.1f") +
+         ", worst " + Num(s.omega_peak_worst, "%.1f") + " rad/s; worst max |roll|, |pitch| " +
+         Num(s.attitude_worst, "%.4f") + " rad\n";
+  return out;
+}
+
+std::string TrajectoryCsv(const std::vector<VehicleTrajectoryPoint>& traj) {
+  std::string out =
+      "t,roll,roll_rate,pitch,pitch_rate,yaw,yaw_rate,h,h_rate,U_phi,U_theta,U_psi,U_h,"
+      "omega1,omega2,omega3,omega4,omega_cmd1,omega_cmd2,omega_cmd3,omega_cmd4";
+  for (int c = 0; c < kVehicleChannels; ++c) {
+    const std::string n = ChannelName(c);
+    out += ",r_" + n + ",d_" + n + ",dhat_" + n + ",zeta_" + n;
+  }
+  out += ",saturated\n";
+  char buf[64];
+  for (const VehicleTrajectoryPoint& p : traj) {
+    std::snprintf(buf, sizeof buf, "%.10g", p.t);
+    out += buf;
+    auto put = [&](double v) {
+      std::snprintf(buf, sizeof buf, ",%.17g", v);
+      out += buf;
+    };
+    for (double x : p.x) put(x);
+    for (double u : p.U) put(u);
+    for (double w : p.omega) put(w);
+    for (double w : p.omega_cmd) put(w);
+    for (int c = 0; c < kVehicleChannels; ++c) {
+      put(p.r[c]);
+      put(p.d[c]);
+      put(p.dhat[c]);
+      put(p.zeta[c]);
+    }
+    out += p.saturated ? ",1\n" : ",0\n";
+  }
+  return out;
+}
+
+}  // namespace
+
+VehicleGains VehicleGainsFor(const VehicleProblem& problem, const std::string& gains_file) {
+  return gains_file.empty() ? problem.baseline : LoadVehicleGainsFile(gains_file, problem.baseline);
+}
+
+int RunVehicleSimulate(const VehicleProblem& p, const VehicleSimulateArgs& a) {
+  const VehicleGains gains = VehicleGainsFor(p, a.gains);
+  if (a.scenario < 0 || a.scenario >= static_cast<int>(p.scenarios.size()))
+    throw InputError("--scenario", 0, "", "must be in 0.." + std::to_string(p.scenarios.size() - 1));
+  if (a.plant < 0 || a.plant >= static_cast<int>(p.plants.size()))
+    throw InputError("--plant", 0, "", "must be in 0.." + std::to_string(p.plants.size() - 1));
+  const std::vector<VehicleMetrics> metrics = SimulateVehicleProblem(p, {gains}, a.threads);
+
+  if (!a.trajectory.empty()) {
+    std::vector<VehicleTrajectoryPoint> traj;
+    SimulateVehicleTrajectory(p, gains, static_cast<std::size_t>(a.scenario),
+                              static_cast<std::size_t>(a.plant), a.stride, &traj);
+    WriteOutput(a.trajectory, TrajectoryCsv(traj));
+  }
+
+  const std::size_t P = p.plants.size();
+  const bool robust = p.uncertainty.has_value();
+  nlohmann::ordered_json j;
+  j["problem"] = p.name;
+  j["kind"] = "vehicle";
+  j["rotors"] = std::string(ToString(p.setup.rotors));
+  j["switch"] = std::string(ToString(p.setup.sim.switch_function));
+  j["quadrature"] = std::string(ToString(p.setup.sim.quadrature));
+  j["h"] = p.setup.sim.h;
+  j["T"] = p.setup.sim.T;
+  j["gains"] = VehicleGainsToJson(gains);
+  j["model"] = VehicleParametersToJson(p.setup.model);
+  j["plant"] = VehicleParametersToJson(p.plant);
+  if (robust) {
+    j["plants"] = nlohmann::ordered_json::array();
+    for (const VehicleParameters& q : p.plants) j["plants"].push_back(VehicleParametersToJson(q));
+  }
+  j["scenarios"] = nlohmann::ordered_json::array();
+  for (std::size_t i = 0; i < metrics.size(); ++i) {
+    nlohmann::ordered_json s;
+    s["scenario"] = i / P;
+    if (robust) s["plant"] = i % P;
+    s["disturbances"] = VehicleScenarioToJson(p.scenarios[i / P]);
+    const nlohmann::ordered_json m = VehicleMetricsToJson(metrics[i]);
+    s["channels"] = m["channels"];
+    s["vehicle"] = m["vehicle"];
+    j["scenarios"].push_back(s);
+  }
+  const VehicleDrawSummary summary = SummariseDraws(metrics);
+  if (robust) j["summary"] = DrawSummaryJson(summary);
+  j["altitude_reference"] = AltitudeReferenceNote(p.setup.channels[3].reference);
+  if (!a.json.empty()) WriteOutput(a.json, j.dump(2) + "\n");
+
+  if (a.json != "-") {
+    std::string out = Header(p);
+    if (!robust) {
+      for (std::size_t s = 0; s < p.scenarios.size(); ++s)
+        out += "scenario " + std::to_string(s) + " (" + ScenarioLine(p.scenarios[s]) + ")\n" +
+               RolloutTable(metrics[s]);
+    } else {
+      out += "plant draws ([uncertainty], " + std::to_string(P) +
+             " plants, seed " + std::to_string(p.uncertainty->seed) + "):\n" +
+             SummaryTable(summary);
+    }
+    out += "note: " + AltitudeReferenceNote(p.setup.channels[3].reference) + "\n";
+    std::cout << out;
+  }
+  return summary.diverged > 0 ? 1 : 0;
+}
+
+namespace {
+
+std::string CriteriaTable(const std::vector<Criterion>& criteria) {
+  std::string out;
+  char buf[1024];
+  for (const Criterion& k : criteria) {
+    std::snprintf(buf, sizeof buf, "    %-3s %-5s %13s %13s  %s\n", k.id.c_str(),
+                  k.holds ? "yes" : "NO", Num(k.value).c_str(), Num(k.margin).c_str(),
+                  k.note.c_str());
+    out += buf;
+  }
+  return out;
+}
+
+std::string GainsLine(const Gains& g) {
+  std::string s = "delta1 = " + Num(g.delta1) + ", delta2 = " + Num(g.delta2) + ", K = " +
+                  Num(g.K) + ", L = " + Num(g.L) + ", Gamma = [";
+  for (std::size_t j = 0; j < g.Gamma.size(); ++j) s += (j ? ", " : "") + Num(g.Gamma[j]);
+  return s + "]";
+}
+
+nlohmann::ordered_json CheckJson(const VehicleProblem& p, const VehicleGains& g,
+                                 const VehicleStabilityReport& r) {
+  nlohmann::ordered_json j;
+  j["problem"] = p.name;
+  j["kind"] = "vehicle";
+  for (int c = 0; c < kVehicleChannels; ++c) {
+    nlohmann::ordered_json& cj = j["channels"][ChannelName(c)];
+    cj["gains"] = GainsToOrderedJson(g.channel[c]);
+    cj["criteria"] = CriteriaToJson(r.channel[c].criteria);
+    cj["observer_roots"] = nlohmann::ordered_json::array();
+    for (const auto& root : r.channel[c].observer_roots)
+      cj["observer_roots"].push_back(nlohmann::ordered_json::array({root.real(), root.imag()}));
+    cj["slowest_time_constant"] = JsonNumber(r.channel[c].slowest_time_constant);
+    cj["all_hold"] = r.channel[c].AllHold();
+  }
+  nlohmann::ordered_json& v = j["vehicle"];
+  v["criteria"] = CriteriaToJson({r.c6});
+  v["rollouts"] = r.draws.rollouts;
+  v["diverged"] = r.draws.diverged;
+  v["rotor_sat_frac"] = {{"mean", r.draws.rotor_sat_mean}, {"worst", r.draws.rotor_sat_worst}};
+  v["omega_peak"] = {{"mean", r.draws.omega_peak_mean}, {"worst", r.draws.omega_peak_worst}};
+  v["altitude_reference"] = r.altitude_note;
+  j["all_hold"] = r.AllHold();
+  return j;
+}
+
+std::string CheckTable(const VehicleProblem& p, const VehicleGains& g,
+                       const VehicleStabilityReport& r) {
+  std::string out = Header(p);
+  std::string failed;
+  for (int c = 0; c < kVehicleChannels; ++c) {
+    out += "  " + ChannelName(c) + ": " + GainsLine(g.channel[c]) + "\n";
+    out += CriteriaTable(r.channel[c].criteria);
+    for (const Criterion& k : r.channel[c].criteria)
+      if (!k.holds) failed += (failed.empty() ? "" : ", ") + ChannelName(c) + " " + k.id;
+  }
+  out += "  vehicle (coupled eq. (1), " + std::string(ToString(p.setup.rotors)) + " rotors):\n";
+  out += CriteriaTable({r.c6});
+  if (!r.c6.holds) failed += (failed.empty() ? "" : ", ") + std::string("vehicle C6");
+  out += "    rotor saturation: " + Num(100.0 * r.draws.rotor_sat_mean, "%.1f") +
+         "% of samples on average, " + Num(100.0 * r.draws.rotor_sat_worst, "%.1f") +
+         "% worst over " + std::to_string(r.draws.rollouts) + " rollout(s); omega_peak " +
+         Num(r.draws.omega_peak_worst, "%.1f") + " rad/s (omega_max " +
+         Num(p.setup.model.omega_max) + ")\n";
+  out += "    note: " + r.altitude_note + "\n";
+  out += failed.empty() ? "  all criteria hold\n" : "  FAILS: " + failed + "\n";
+  return out;
+}
+
+}  // namespace
+
+int RunVehicleCheck(const std::vector<VehicleProblem>& problems, const VehicleCheckArgs& a) {
+  std::vector<VehicleGains> gains;
+  for (const VehicleProblem& p : problems) gains.push_back(VehicleGainsFor(p, a.gains));
+  std::vector<VehicleStabilityReport> reports;
+  bool all_hold = true;
+  for (std::size_t i = 0; i < problems.size(); ++i) {
+    reports.push_back(CheckVehicle(problems[i], gains[i], a.threads));
+    all_hold = all_hold && reports.back().AllHold();
+  }
+  if (!a.json.empty()) {
+    nlohmann::ordered_json j;
+    if (problems.size() == 1) {
+      j = CheckJson(problems[0], gains[0], reports[0]);
+    } else {
+      j = nlohmann::ordered_json::array();
+      for (std::size_t i = 0; i < problems.size(); ++i)
+        j.push_back(CheckJson(problems[i], gains[i], reports[i]));
+    }
+    WriteOutput(a.json, j.dump(2) + "\n");
+  }
+  if (a.json != "-")
+    for (std::size_t i = 0; i < problems.size(); ++i)
+      std::cout << (i ? "\n" : "") << CheckTable(problems[i], gains[i], reports[i]);
+  return all_hold ? 0 : 1;
+}
+
+}  // namespace dobtc::cli

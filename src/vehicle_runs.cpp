@@ -1,0 +1,94 @@
+#include "dobtc/vehicle_runs.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace dobtc {
+namespace {
+
+constexpr double kHalfPi = 1.5707963267948966192313216916398;
+
+}  // namespace
+
+std::vector<VehicleMetrics> SimulateVehicleProblem(const VehicleProblem& problem,
+                                                   const std::vector<VehicleGains>& gains,
+                                                   int threads) {
+  const std::size_t S = problem.scenarios.size(), P = problem.plants.size();
+  std::vector<VehicleLane> lanes;
+  lanes.reserve(gains.size() * S * P);  // S x P <= kMaxVehicleRollouts (parser)
+  for (std::size_t g = 0; g < gains.size(); ++g)
+    for (std::size_t s = 0; s < S; ++s)
+      for (std::size_t p = 0; p < P; ++p)
+        lanes.push_back({static_cast<int>(p), static_cast<int>(g), static_cast<int>(s)});
+  return SimulateVehicleLanes(problem.setup, problem.plants, gains, problem.scenarios, lanes,
+                              BatchOptions{threads, false});
+}
+
+VehicleMetrics SimulateVehicleTrajectory(const VehicleProblem& problem, const VehicleGains& gains,
+                                         std::size_t scenario, std::size_t plant, long stride,
+                                         std::vector<VehicleTrajectoryPoint>* trajectory) {
+  VehicleRolloutOptions options;
+  if (trajectory)
+    options.trajectory = [trajectory](const VehicleTrajectoryPoint& p) {
+      trajectory->push_back(p);
+    };
+  options.trajectory_stride = stride;
+  return SimulateVehicle(problem.setup, problem.plants.at(plant), gains,
+                         problem.scenarios.at(scenario), options);
+}
+
+bool HoldsC6(const VehicleMetrics& m) {
+  return !m.diverged && m.roll_max_abs < kHalfPi && m.pitch_max_abs < kHalfPi;
+}
+
+VehicleDrawSummary SummariseDraws(const std::vector<VehicleMetrics>& rollouts) {
+  VehicleDrawSummary s;
+  s.rollouts = static_cast<long>(rollouts.size());
+  long finite = 0;
+  for (const VehicleMetrics& m : rollouts) {
+    s.c6_broken += HoldsC6(m) ? 0 : 1;
+    if (m.diverged) {
+      ++s.diverged;
+      continue;
+    }
+    ++finite;
+    for (int c = 0; c < kVehicleChannels; ++c) {
+      Metrics& mean = s.mean[c];
+      Metrics& worst = s.worst[c];
+      const Metrics& x = m.channel[c];
+      auto add = [](double& sum, double& max, double v) {
+        sum += v;
+        max = std::max(max, v);
+      };
+      add(mean.ISE, worst.ISE, x.ISE);
+      add(mean.IAE, worst.IAE, x.IAE);
+      add(mean.ITAE, worst.ITAE, x.ITAE);
+      add(mean.est_rms, worst.est_rms, x.est_rms);
+      add(mean.effort, worst.effort, x.effort);
+      add(mean.u_max, worst.u_max, x.u_max);
+      add(mean.tv_per_s, worst.tv_per_s, x.tv_per_s);
+      add(mean.ss_err, worst.ss_err, x.ss_err);
+      add(mean.zeta_crossings, worst.zeta_crossings, x.zeta_crossings);
+      add(mean.xa_max_abs, worst.xa_max_abs, x.xa_max_abs);
+    }
+    s.rotor_sat_mean += m.rotor_sat_frac;
+    s.rotor_sat_worst = std::max(s.rotor_sat_worst, m.rotor_sat_frac);
+    s.omega_peak_mean += m.omega_peak;
+    s.omega_peak_worst = std::max(s.omega_peak_worst, m.omega_peak);
+    s.attitude_worst = std::max({s.attitude_worst, m.roll_max_abs, m.pitch_max_abs});
+  }
+  if (finite > 0) {
+    const double n = static_cast<double>(finite);
+    for (Metrics& mean : s.mean) {
+      for (double* v : {&mean.ISE, &mean.IAE, &mean.ITAE, &mean.est_rms, &mean.effort,
+                        &mean.u_max, &mean.tv_per_s, &mean.ss_err, &mean.zeta_crossings,
+                        &mean.xa_max_abs})
+        *v /= n;
+    }
+    s.rotor_sat_mean /= n;
+    s.omega_peak_mean /= n;
+  }
+  return s;
+}
+
+}  // namespace dobtc

@@ -1,0 +1,87 @@
+#include "dobtc/vehicle_stability.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+namespace dobtc {
+namespace {
+
+constexpr double kHalfPi = 1.5707963267948966192313216916398;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::string Num(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", x);
+  return buf;
+}
+
+}  // namespace
+
+bool VehicleStabilityReport::AllHold() const {
+  for (const StabilityReport& r : channel)
+    if (!r.AllHold()) return false;
+  return c6.holds;
+}
+
+Criterion VehicleAttitudeCriterion(const std::vector<VehicleMetrics>& rollouts,
+                                   const VehicleProblem& problem) {
+  Criterion c;
+  c.id = "C6";
+  const std::size_t P = problem.plants.size();
+  double worst = 0.0;
+  for (std::size_t i = 0; i < rollouts.size(); ++i) {
+    const VehicleMetrics& m = rollouts[i];
+    if (m.diverged) {
+      c.value = kInf;
+      c.margin = -kInf;
+      c.holds = false;
+      c.note = "the vehicle rollout of scenario " + std::to_string(i / P) +
+               (P > 1 ? " on plant " + std::to_string(i % P) : std::string()) +
+               " diverged at t = " + Num(m.diverged_at) +
+               " s, so |roll|, |pitch| < pi/2 fails (Assumption 3)";
+      return c;
+    }
+    worst = std::max({worst, m.roll_max_abs, m.pitch_max_abs});
+  }
+  c.value = worst;
+  c.margin = kHalfPi - worst;
+  c.holds = c.margin > 0.0;
+  c.note = "max |roll|, |pitch| = " + Num(worst) + " rad over " + std::to_string(rollouts.size()) +
+           " vehicle rollout(s) (T = " + Num(problem.setup.sim.T) + " s, coupled, " +
+           std::string(ToString(problem.setup.rotors)) + " rotors) " +
+           (c.holds ? "< pi/2" : ">= pi/2") + " (Assumption 3)";
+  return c;
+}
+
+std::string AltitudeReferenceNote(const Reference& r) {
+  const std::string convention =
+      "h is positive downwards (eq. (1) as printed: x8' = g - (U_h/m) cos x1 cos x3, SPEC 10)";
+  if (r.kind == Reference::Kind::kStep) {
+    if (r.value > 0.0)
+      return "the altitude reference h = " + Num(r.value) + " m is a DESCENT of " +
+             Num(r.value) + " m: " + convention + "; a climb is a negative reference";
+    if (r.value < 0.0)
+      return "the altitude reference h = " + Num(r.value) + " m is a climb of " + Num(-r.value) +
+             " m: " + convention;
+    return "the altitude reference h = 0 holds the start height: " + convention;
+  }
+  const std::string what = r.offset > 0.0   ? "centred " + Num(r.offset) + " m BELOW the start"
+                           : r.offset < 0.0 ? "centred " + Num(-r.offset) + " m above the start"
+                                            : "centred on the start height";
+  return "the altitude reference is a sine " + what + ": " + convention;
+}
+
+VehicleStabilityReport CheckVehicle(const VehicleProblem& problem, const VehicleGains& gains,
+                                    int threads) {
+  VehicleStabilityReport r;
+  for (int c = 0; c < kVehicleChannels; ++c)
+    r.channel[c] = CheckGains(problem.ChannelView(c), gains.channel[c]);
+  const std::vector<VehicleMetrics> rollouts = SimulateVehicleProblem(problem, {gains}, threads);
+  r.c6 = VehicleAttitudeCriterion(rollouts, problem);
+  r.draws = SummariseDraws(rollouts);
+  r.altitude_note = AltitudeReferenceNote(problem.setup.channels[3].reference);
+  return r;
+}
+
+}  // namespace dobtc
