@@ -15,6 +15,10 @@ set(DOBTC_TEST_SOURCES
   tuner_test.cpp
   gather_scatter_test.cpp
   vehicle_kernel_test.cpp
+  vehicle_reference_test.cpp
+  vehicle_stability_test.cpp
+  vehicle_tune_test.cpp
+  vehicle_cli_test.cpp
 )
 add_executable(dobtc_tests ${DOBTC_TEST_SOURCES})
 # toml++: tests/support/vehicle_case.hpp reads the reference cases' TOML text.
