@@ -71,6 +71,11 @@ add_library(dobtc_io
   src/io/atomic_file.cpp
   src/io/json_io.cpp
   src/io/problem.cpp
+  src/io/problem_reader.cpp
+  src/io/vehicle_problem.cpp
+  src/io/vehicle_json.cpp
+  src/io/vehicle_runs.cpp
+  src/io/vehicle_stability.cpp
 )
 target_include_directories(dobtc_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include/io)
 target_link_libraries(dobtc_io
@@ -82,6 +87,7 @@ add_library(dobtc_tune
   src/tune/objective.cpp
   src/tune/tuner.cpp
   src/tune/pareto.cpp
+  src/tune/vehicle_objective.cpp
   src/tune/nlopt_driver.cpp
   src/tune/gather_scatter.cpp
   src/tune/ceres_refine.cpp
@@ -123,6 +129,8 @@ add_executable(dobtc_cli
   src/cli/main.cpp
   src/cli/simulate_command.cpp
   src/cli/tables.cpp
+  src/cli/vehicle_commands.cpp
+  src/cli/vehicle_tune_command.cpp
   src/cli/check_command.cpp
   src/cli/tune_command.cpp
   src/cli/pareto_command.cpp

@@ -10,11 +10,16 @@ set(DOBTC_TEST_SOURCES
   batch_test.cpp
   paper_presets_test.cpp
   problem_test.cpp
+  vehicle_problem_test.cpp
   stability_test.cpp
   tuner_test.cpp
   gather_scatter_test.cpp
   pareto_test.cpp
   vehicle_kernel_test.cpp
+  vehicle_reference_test.cpp
+  vehicle_stability_test.cpp
+  vehicle_tune_test.cpp
+  vehicle_cli_test.cpp
 )
 add_executable(dobtc_tests ${DOBTC_TEST_SOURCES})
 # toml++: tests/support/vehicle_case.hpp reads the reference cases' TOML text.

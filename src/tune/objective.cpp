@@ -14,7 +14,9 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // A baseline metric this small (e.g. an ss_err of exactly 0) is not a usable normaliser.
 constexpr double kTinyNormaliser = 1e-300;
 
-bool InSet(ConstraintSet set, CriterionId id) {
+}  // namespace
+
+bool Enforces(ConstraintSet set, CriterionId id) {
   using C = CriterionId;
   if (id == C::kD1 || id == C::kD2) return true;  // sampled-data criteria: always (SPEC 8)
   switch (set) {
@@ -24,6 +26,10 @@ bool InSet(ConstraintSet set, CriterionId id) {
   }
   return false;
 }
+
+namespace {
+
+bool InSet(ConstraintSet set, CriterionId id) { return Enforces(set, id); }
 
 /// c = -margin / scale: negative when the criterion holds, O(1) near its boundary.
 double ScaledViolation(const Criterion& c) {

@@ -23,6 +23,10 @@
 
 namespace dobtc {
 
+/// Whether `set` ([search] constraints) enforces criterion `id`: paper C1-C4, hurwitz C1 and
+/// C4, none nothing; D1 and D2 always (SPEC 8).
+bool Enforces(ConstraintSet set, CriterionId id);
+
 struct Evaluation {
   Design design;                    ///< the point (one Gains per channel)
   double cost = 0;                  ///< +inf if any rollout diverged
