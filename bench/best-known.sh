@@ -6,6 +6,7 @@
 # stopped and resumed, or run seed by seed (SEEDS="1" first, then SEEDS="1 2 3").
 #
 #   BUDGET=30000 SEEDS="1 2 3" DOBTC=./build/dobtc bench/best-known.sh
+# RUN=0 only collects the runs already in $WORK (presets without one are left out).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 DOBTC=${DOBTC:-./build/dobtc}
@@ -14,6 +15,7 @@ SEEDS=${SEEDS:-"1 2 3"}
 WORK=${WORK:-runs/best-known}
 PRESETS=${PRESETS:-$(ls problems/paper/*.toml | xargs -n1 basename | sed 's/\.toml$//')}
 for p in $PRESETS; do
+  [ "${RUN:-1}" = 0 ] && break
   for s in $SEEDS; do
     out="$WORK/$p-b$BUDGET-s$s"
     [ -f "$out/summary.json" ] && continue

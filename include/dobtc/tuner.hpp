@@ -4,9 +4,16 @@
 /// over its [search] boxes subject to its constraints, with NLopt (global and local methods)
 /// and a Ceres refinement for smooth switching.
 ///
+/// Batches: the NLopt stages run several independent instances at once (different seeds or
+/// starts), each on its own thread, against one gather-scatter evaluator that evaluates the
+/// pending point of every instance in one PointEvaluator::EvaluateMany call (the batch kernel:
+/// SIMD packs over OpenMP threads); the random search evaluates in chunks; the Ceres stage's
+/// autodiff rollouts of all scenarios run in parallel.
+///
 /// Reproducibility: every random choice derives from `seed`; evaluations are bit-identical for
-/// any thread count (batch.hpp), independent starts run in a fixed order of results, so the
-/// same seed gives the same gains for any `threads` (unless a time limit or Ctrl-C cuts a run).
+/// any thread count (batch.hpp); an instance's points depend only on its own results and the
+/// number of instances only on the problem, so the batches, the history and the gains are the
+/// same for any `threads` (unless a time limit or Ctrl-C cuts a run).
 
 #include <atomic>
 #include <cstdint>
@@ -23,7 +30,7 @@
 namespace dobtc {
 
 enum class Algorithm {
-  kPipeline,      ///< default: isres (global) -> cobyla multistart (local) -> ceres (sat/tanh)
+  kPipeline,      ///< default: isres (global, 1/3) -> cobyla multistart (local) -> ceres (sat/tanh)
   kIsres,         ///< NLopt GN_ISRES, inequality constraints by stochastic ranking
   kAuglagIsres,   ///< NLopt AUGLAG (augmented Lagrangian) around GN_ISRES
   kCobyla,        ///< NLopt LN_COBYLA from the baseline (local, constrained)
@@ -76,7 +83,7 @@ struct TuneSummary {
   Evaluation baseline;
   Evaluation best;            ///< best feasible point, else the least infeasible one
   bool found_feasible = false;
-  long evaluations = 0;        ///< budget used (a Ceres autodiff rollout is charged as several)
+  long evaluations = 0;        ///< budget used (a Ceres autodiff rollout is charged 60 / S)
   double wall_time = 0;        ///< [s]
   bool interrupted = false;    ///< stopped by Ctrl-C or the time limit
   std::string termination;     ///< why it stopped, in words
