@@ -97,9 +97,13 @@ struct RolloutResiduals {
   long n_res;  ///< residuals per scenario
   int threads;
   std::atomic<long>* evaluations;  ///< rollouts run
+  const TuneContext* ctx;          ///< its time limit and stop flag
 
   template <typename T>
   bool operator()(const T* theta, T* residuals) const {
+    // Past the time limit or after Ctrl-C: fail at once (Ceres rejects the step, and the
+    // iteration callback ends the solve), so the stage overruns by one call at most.
+    if (ctx->Interrupted()) return false;
     const int S = static_cast<int>(scenarios.size());
     *evaluations += S;
     GainsT<T> g;
@@ -193,7 +197,8 @@ bool RunCeresStage(TuneContext& ctx, const Gains& start, long max_evals, Trace& 
   const long n_res = 2 * ((N + stride - 1) / stride);
   std::atomic<long> evaluations{0};
   ceres::Problem problem;
-  auto* f = new RolloutResiduals{&setup, {}, q, rp, stride, n_res, ev.Threads(), &evaluations};
+  auto* f =
+      new RolloutResiduals{&setup, {}, q, rp, stride, n_res, ev.Threads(), &evaluations, &ctx};
   for (std::size_t s = 0; s < p.scenarios.size(); ++s) {
     // Normalise by the baseline's ITAE and est_rms^2 so the two terms weigh as in the objective.
     const double n_track = ev.Normaliser("ITAE", s);
