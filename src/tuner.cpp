@@ -21,8 +21,7 @@ struct AlgorithmName {
 };
 constexpr std::array<AlgorithmName, 7> kAlgorithms{{
     {Algorithm::kPipeline, "pipeline",
-     "isres (a third of the budget) -> cobyla from the best distinct points -> ceres "
-     "(sat/tanh); concurrent instances"},
+     "isres (1/3 of the budget) -> cobyla from the best points -> ceres (sat/tanh)"},
     {Algorithm::kIsres, "isres", "NLopt GN_ISRES: global, constraints by stochastic ranking"},
     {Algorithm::kAuglagIsres, "auglag-isres",
      "NLopt AUGLAG (augmented Lagrangian) around GN_ISRES: global"},
