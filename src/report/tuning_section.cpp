@@ -344,8 +344,8 @@ Section TuningSection(Context& ctx) {
     md << "### Against the best-known values (gap = tuned / best known - 1; bold: within 1 %)\n\n"
        << "**" << n_within << " of " << n_known
        << " presets with a best-known value are within 1 % of it.** Best-known values: the best "
-          "feasible cost of long pipeline runs, from `results/best-known.csv`, made by: `"
-       << best_known.made_by << "`. A negative gap: this run beat the stored value.\n\n"
+          "feasible cost of long pipeline runs, from `results/best-known.csv` ("
+       << best_known.made_by << "). A negative gap: this run beat the stored value.\n\n"
        << known_table << "\n";
   }
   md
