@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "dobtc/disturbance.hpp"
+#include "dobtc/errors.hpp"
 #include "dobtc/problem.hpp"
 #include "dobtc/search_space.hpp"
 #include "dobtc/tuner.hpp"
@@ -267,6 +268,51 @@ TEST(TuneDesign, EvaluatesTheWarmStartFirst) {
   EXPECT_LE(s.evaluations, 50);
   opt.warm_start = {{}};
   EXPECT_THROW(TuneDesign(f, space, opt), std::invalid_argument);
+}
+
+// A design of two channels: min (roll.delta1 - 3)^2 + (pitch.L - 2)^2 s.t. their sum <= 4
+// (the paraboloid above, its two coordinates in different channels): optimum (2.5, 1.5).
+class TwoChannelParaboloid : public PointEvaluator {
+ public:
+  explicit TwoChannelParaboloid(const Design& baseline) { baseline_ = Evaluate(baseline); }
+  Evaluation Evaluate(const Design& d) const override {
+    Evaluation e;
+    e.design = d;
+    const double x = d.at(0).delta1, y = d.at(1).L;
+    e.cost = (x - 3) * (x - 3) + (y - 2) * (y - 2);
+    e.constraints = {x + y - 4.0};
+    e.feasible = e.constraints[0] <= 0;
+    e.max_violation = std::max(0.0, e.constraints[0]);
+    return e;
+  }
+  const std::vector<std::string>& ConstraintNames() const override { return names_; }
+  const Evaluation& Baseline() const override { return baseline_; }
+
+ private:
+  std::vector<std::string> names_{"roll+pitch"};
+  Evaluation baseline_;
+};
+
+TEST(TuneDesign, SearchesADesignOfSeveralChannels) {
+  SearchSpace roll, pitch;
+  roll.delta1 = Box{0.0, 5.0};
+  pitch.L = Box{0.0, 5.0};
+  const Gains g = testing::MakeGains(0.5, 0.1, 25, 0.5, {100});
+  const SearchSpace01 space({{"roll", roll, g}, {"pitch", pitch, g}});
+  const TwoChannelParaboloid f({g, g});
+  TuneOptions opt;
+  opt.budget = 1500;
+  const TuneSummary s = TuneDesign(f, space, opt);  // no channel evaluator: no ceres stage
+  ASSERT_TRUE(s.found_feasible);
+  ASSERT_EQ(s.best.design.size(), 2u);
+  // Tolerance: cobyla's convergence (xtol 1e-6 of the box) on the active constraint.
+  EXPECT_NEAR(s.best.design[0].delta1, 2.5, 1e-3);
+  EXPECT_NEAR(s.best.design[1].L, 1.5, 1e-3);
+  EXPECT_EQ(s.best.design[0].L, g.L);  // roll's L and pitch's delta1 are not searched
+  EXPECT_EQ(s.best.design[1].delta1, g.delta1);
+  for (const std::string& st : s.stages) EXPECT_EQ(st.find("ceres"), std::string::npos) << st;
+  opt.algorithm = Algorithm::kCeres;
+  EXPECT_THROW(TuneDesign(f, space, opt), InputError);
 }
 
 class EveryAlgorithm : public ::testing::TestWithParam<Algorithm> {};
