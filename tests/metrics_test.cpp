@@ -77,8 +77,11 @@ TEST(Metrics, GetByNameCoversEveryName) {
   m.ISE = 1; m.IAE = 2; m.ITAE = 3; m.est_rms = 4; m.effort = 5; m.u_max = 6; m.tv_per_s = 7;
   m.ss_err = 8;
   double expect = 1;
-  for (const MetricInfo& i : kMetrics)
-    if (i.spec6) EXPECT_EQ(m.Get(i.id), expect++) << i.name;
+  for (const MetricInfo& i : kMetrics) {
+    if (i.spec6) {
+      EXPECT_EQ(m.Get(i.id), expect++) << i.name;
+    }
+  }
   EXPECT_FALSE(MetricFromString("nope").has_value());
   EXPECT_EQ(MetricFromString("tv_per_s"), MetricId::kTvPerS);
 }
