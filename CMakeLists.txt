@@ -48,6 +48,7 @@ add_library(dobtc
   src/model.cpp
   src/disturbance.cpp
   src/gains.cpp
+  src/input_file.cpp
   src/problem.cpp
   src/rollout.cpp
   src/batch.cpp
@@ -55,6 +56,8 @@ add_library(dobtc
   src/search_space.cpp
   src/objective.cpp
   src/tuner.cpp
+  src/evaluation_journal.cpp
+  src/output_set.cpp
   src/nlopt_driver.cpp
   src/ceres_refine.cpp
   src/report/report.cpp

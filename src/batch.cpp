@@ -97,21 +97,36 @@ std::vector<Metrics> SimulateLanes(const LoopSetup& setup, const std::vector<Gai
   }
 
   std::vector<Metrics> out(lanes.size());
-  const int ring_size = setup.sim.Rule().RingSize();
   const int n_items = static_cast<int>(items.size());
-  const int threads = std::max(1, options.threads);
+  const int threads = std::max(1, std::min(options.threads, std::max(1, n_items)));
+  // Every allocation happens here, before the parallel region (an exception inside it would
+  // terminate the process): one simpson-window ring per thread, sized for the largest order,
+  // for the packs and the scalar rollouts alike; the metrics are filled in place.
+  int max_q = 0;
+  for (const Gains& g : gains) max_q = std::max(max_q, g.Order());
+  const std::size_t ring_size = setup.sim.Rule().RingSize();
+  const std::size_t ring_entries = static_cast<std::size_t>(max_q) * ring_size;
+  std::vector<std::vector<LanePack>> pack_rings(static_cast<std::size_t>(threads));
+  std::vector<std::vector<double>> scalar_rings(static_cast<std::size_t>(threads));
+  for (int t = 0; t < threads; ++t) {
+    pack_rings[static_cast<std::size_t>(t)].resize(ring_entries);
+    scalar_rings[static_cast<std::size_t>(t)].resize(ring_entries);
+  }
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
   for (int it = 0; it < n_items; ++it) {
+    const std::size_t tid = static_cast<std::size_t>(omp_get_thread_num());
     const std::vector<int>& members = items[static_cast<std::size_t>(it)];
     if (members.size() == 1) {
       const BatchLane& l = lanes[static_cast<std::size_t>(members[0])];
+      std::vector<double>& ring = scalar_rings[tid];
       out[static_cast<std::size_t>(members[0])] =
-          SimulateRollout(setup, gains[static_cast<std::size_t>(l.gains)],
-                          disturbances[static_cast<std::size_t>(l.disturbance)]);
+          SimulateRolloutInto(setup, gains[static_cast<std::size_t>(l.gains)],
+                              disturbances[static_cast<std::size_t>(l.disturbance)],
+                              ring.empty() ? nullptr : ring.data());
       continue;
     }
     const BlockInput in = MakeBlock(gains, disturbances, lanes, members);
-    std::vector<LanePack> ring(static_cast<std::size_t>(in.q * ring_size));
+    std::vector<LanePack>& ring = pack_rings[tid];
     MetricsAccumulator<LanePack> metrics(setup.sim);
     RunBlock(setup, in, ring.empty() ? nullptr : ring.data(), &metrics);
     for (std::size_t i = 0; i < members.size(); ++i)

@@ -95,7 +95,7 @@ struct RolloutResiduals {
     ++*evaluations;
     GainsT<T> g;
     ThetaToGains(theta, q, reparam, &g);
-    std::vector<T> ring(static_cast<std::size_t>(q * setup->sim.Rule().RingSize()));
+    std::vector<T> ring(static_cast<std::size_t>(q) * setup->sim.Rule().RingSize());
     ResidualSink<T> sink{residuals, stride, w_track, w_est, setup->sim.h};
     RunClosedLoop(*setup, g, q, dist, ring.empty() ? nullptr : ring.data(), sink);
     return sink.finite;

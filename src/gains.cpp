@@ -1,15 +1,21 @@
 #include "dobtc/gains.hpp"
 
-#include <fstream>
-#include <sstream>
+#include <cmath>
+#include <cstdint>
+#include <set>
 #include <stdexcept>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
 #include "dobtc/errors.hpp"
+#include "dobtc/input_file.hpp"
 
 namespace dobtc {
+namespace {
+/// A gains file is a few hundred bytes; more is not one.
+constexpr std::uintmax_t kMaxGainsFileBytes = 1u << 20;
+}  // namespace
 
 GainsT<double> ToKernelGains(const Gains& g) {
   if (g.Gamma.empty() || g.Order() > kMaxObserverOrder)
@@ -38,6 +44,7 @@ Gains GainsFromJson(const nlohmann::json& j, const std::string& where) {
     if (!j.contains(key)) throw InputError(where, 0, key, "missing");
     if (!j[key].is_number()) throw InputError(where, 0, key, "must be a number");
     *out = j[key].get<double>();
+    if (!std::isfinite(*out)) throw InputError(where, 0, key, "must be finite");
   };
   number("delta1", &g.delta1);
   number("delta2", &g.delta2);
@@ -53,20 +60,48 @@ Gains GainsFromJson(const nlohmann::json& j, const std::string& where) {
   for (const auto& x : G) {
     if (!x.is_number()) throw InputError(where, 0, "Gamma", "entries must be numbers");
     g.Gamma.push_back(x.get<double>());
+    if (!std::isfinite(g.Gamma.back()))
+      throw InputError(where, 0, "Gamma", "entries must be finite");
   }
   return g;
 }
 
-Gains LoadGainsFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, 0, "", "cannot open gains file");
+nlohmann::json ParseJsonStrict(const std::string& text, const std::string& source) {
+  // Duplicate keys are an error (nlohmann keeps the last one silently): the parser callback
+  // sees every key with its depth, and one key set per open object is kept.
+  std::vector<std::set<std::string>> keys;
+  std::string duplicate;
+  const nlohmann::json::parser_callback_t check = [&](int depth, nlohmann::json::parse_event_t ev,
+                                                      nlohmann::json& parsed) {
+    using E = nlohmann::json::parse_event_t;
+    const std::size_t d = static_cast<std::size_t>(depth);
+    if (ev == E::object_start) {
+      if (keys.size() < d + 1) keys.resize(d + 1);
+      keys[d].clear();
+    } else if (ev == E::key && d >= 1 && d <= keys.size()) {
+      const std::string& k = parsed.get_ref<const std::string&>();
+      if (!keys[d - 1].insert(k).second && duplicate.empty()) duplicate = k;
+    }
+    return true;
+  };
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(in);
+    j = nlohmann::json::parse(text, check);
   } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(path, 0, "", std::string("invalid JSON: ") + e.what());
+    throw InputError(source, 0, "", std::string("invalid JSON: ") + e.what());
+  } catch (const nlohmann::json::exception& e) {  // e.g. a number out of double range
+    throw InputError(source, 0, "", std::string("invalid JSON: ") + e.what());
   }
-  return GainsFromJson(j, path);
+  if (!duplicate.empty()) throw InputError(source, 0, duplicate, "duplicate key");
+  return j;
+}
+
+Gains ParseGainsJson(const std::string& text, const std::string& source) {
+  return GainsFromJson(ParseJsonStrict(text, source), source);
+}
+
+Gains LoadGainsFile(const std::string& path) {
+  return ParseGainsJson(ReadInputFile(path, "gains file", kMaxGainsFileBytes), path);
 }
 
 }  // namespace dobtc

@@ -4,10 +4,8 @@
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <initializer_list>
 #include <limits>
-#include <sstream>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -15,17 +13,22 @@
 #include <toml++/toml.h>
 
 #include "dobtc/errors.hpp"
+#include "dobtc/input_file.hpp"
 #include "dobtc/metrics.hpp"
 
 namespace dobtc {
 namespace {
 
-/// `count` above this is taken for a typo: a million rollouts of the default loop is already
-/// hours of work, and the expanded scenarios are held in memory.
+/// `count` above this, in one [[scenario]] block or summed over all of them, is taken for a
+/// typo: a million rollouts of the default loop is already hours of work per evaluation, and
+/// the scenarios are expanded (held in memory) at parse time, so the total is checked before.
 constexpr std::int64_t kMaxScenarioCount = 1'000'000;
-/// N = round(T/h) above this is taken for a typo (and keeps std::lround far from overflow):
-/// 1e9 samples is about an hour per rollout at the kernel's speed.
-constexpr double kMaxSteps = 1e9;
+/// The simpson-window ring's bound (quadrature.hpp says what sets it).
+constexpr std::int64_t kMaxWindow = kMaxWindowIntervals;
+/// A problem file is a few kilobytes; more than this is not one (and /dev/zero never ends).
+constexpr std::uintmax_t kMaxProblemFileBytes = 4u << 20;
+/// The bound on N = T/h (simulation.hpp says what sets it).
+constexpr double kMaxSteps = kMaxRolloutSteps;
 
 // The spellings of problem.hpp's enums, in one place (ToString below and the parser).
 constexpr std::pair<ConstraintSet, std::string_view> kConstraintSets[] = {
@@ -168,6 +171,11 @@ class ValueReader {
       Fail(n, key, "must be a [lo, hi] box (got " + std::to_string(a.size()) + " entries)");
     const double lo = Number(a[0], key), hi = Number(a[1], key);
     if (lo > hi) Fail(n, key, "lo > hi in [" + Show(lo) + ", " + Show(hi) + "]");
+    // The unit-cube map needs hi - lo (linear) or hi / lo (log boxes, lo > 0) as a number.
+    if (!std::isfinite(hi - lo))
+      Fail(n, key, "the span hi - lo of [" + Show(lo) + ", " + Show(hi) + "] overflows");
+    if (lo > 0.0 && !std::isfinite(hi / lo))
+      Fail(n, key, "the ratio hi / lo of [" + Show(lo) + ", " + Show(hi) + "] overflows");
     return {lo, hi};
   }
 
@@ -349,6 +357,11 @@ class ProblemParser {
       if (const auto F = s.Pair("F")) {
         // F+ = F^T/(F^T F) (SPEC 1) needs F != 0.
         if ((*F)[0] == 0.0 && (*F)[1] == 0.0) s.Fail("F", "must not be [0, 0]");
+        const double ftf = (*F)[0] * (*F)[0] + (*F)[1] * (*F)[1];
+        if (!(ftf > 0.0) || !std::isfinite(ftf) || !std::isfinite((*F)[0] / ftf) ||
+            !std::isfinite((*F)[1] / ftf))
+          s.Fail("F", "F^T F = " + Show(ftf) + " under- or overflows: F+ = F^T/(F^T F) is not a "
+                      "finite number (got [" + Show((*F)[0]) + ", " + Show((*F)[1]) + "])");
         problem_.F = *F;
       }
       if (const auto Fp = s.Pair("Fplus")) problem_.Fplus = *Fp;
@@ -402,10 +415,17 @@ class ProblemParser {
       // Simpson's rule pairs the intervals (SPEC 3).
       if (*w < 2) s.Fail("window", "must be >= 2 (got " + std::to_string(*w) + ")");
       if (*w % 2 != 0) s.Fail("window", "must be even (got " + std::to_string(*w) + ", odd)");
-      if (*w > std::numeric_limits<int>::max())
-        s.Fail("window", "must be <= " + std::to_string(std::numeric_limits<int>::max()));
+      if (*w > kMaxWindow)
+        s.Fail("window", "must be <= " + std::to_string(kMaxWindow) + " intervals (got " +
+                             std::to_string(*w) + ")");
       o.window = static_cast<int>(*w);
     }
+    // A window longer than the horizon never fills: the rule would be plain simpson.
+    if (o.quadrature == Quadrature::kSimpsonWindow && o.window > o.Steps() - 1)
+      s.Fail("window", "the window of " + std::to_string(o.window) +
+                           " intervals is longer than the horizon (N - 1 = " +
+                           std::to_string(o.Steps() - 1) + " intervals of T = " + Show(o.T) +
+                           ", h = " + Show(o.h) + ")");
     if (const auto sw =
             s.Choice<SwitchFunction>("switch", SwitchFunctionFromString, SwitchFunctionNames()))
       o.switch_function = *sw;
@@ -420,12 +440,25 @@ class ProblemParser {
       reader_.Fail(*n, "[[scenario]]", "must be an array of tables: write [[scenario]], not [scenario]");
     const toml::array& list = reader_.Array(*n, "[[scenario]]", "an array of tables");
     if (list.empty()) reader_.Fail(*n, "[[scenario]]", what);
+    std::vector<ScenarioSpec> specs;
+    std::int64_t total = 0;
     for (std::size_t i = 0; i < list.size(); ++i) {
       const std::string prefix = "[[scenario]] #" + std::to_string(i + 1) + " ";
       if (!list[i].is_table())
         reader_.Fail(list[i], prefix.substr(0, prefix.size() - 1),
                      "must be a table (got " + TypeName(list[i]) + ")");
-      const ScenarioSpec spec = ReadScenario(Section(reader_, prefix, *list[i].as_table()));
+      const Section section(reader_, prefix, *list[i].as_table());
+      const ScenarioSpec spec = ReadScenario(section);
+      total += spec.count;
+      if (total > kMaxScenarioCount)
+        section.Fail("count", "the scenarios add up to " + std::to_string(total) +
+                                  " rollouts per evaluation, more than the " +
+                                  std::to_string(kMaxScenarioCount) + " allowed");
+      specs.push_back(spec);
+    }
+    // Expanded only once the total is known to be within bounds.
+    problem_.scenarios.reserve(static_cast<std::size_t>(total));
+    for (const ScenarioSpec& spec : specs) {
       problem_.scenario_specs.push_back(spec);
       for (const Disturbance& d : SampleScenarios(spec)) problem_.scenarios.push_back(d);
     }
@@ -618,16 +651,11 @@ Problem ParseProblem(const std::string& toml_text, const std::string& source) {
   return ProblemParser(source, root).Parse();
 }
 
-Problem LoadProblem(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw InputError(path, 0, "", "is a directory, not a problem file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "", "cannot open problem file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw InputError(path, 0, "", "cannot read problem file");
-  return ParseProblem(text.str(), path);
+Problem LoadProblem(const std::string& path, std::string* text) {
+  std::string content = ReadInputFile(path, "problem file", kMaxProblemFileBytes);
+  Problem p = ParseProblem(content, path);
+  if (text) *text = std::move(content);
+  return p;
 }
 
 std::string_view ToString(ConstraintSet c) { return NameIn(kConstraintSets, c); }

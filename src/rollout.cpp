@@ -11,8 +11,12 @@ void ValidateRolloutInputs(const LoopSetup& setup, const Gains& gains) {
   const SimulationOptions& s = setup.sim;
   if (!(s.h > 0.0)) throw std::invalid_argument("h must be > 0");
   if (!(s.T >= s.h)) throw std::invalid_argument("T must be >= h");
-  if (s.quadrature == Quadrature::kSimpsonWindow && (s.window < 2 || s.window % 2 != 0))
-    throw std::invalid_argument("window must be even and >= 2");
+  if (!(s.T / s.h <= kMaxRolloutSteps))
+    throw std::invalid_argument("N = T/h must be <= " + std::to_string(kMaxRolloutSteps));
+  if (s.quadrature == Quadrature::kSimpsonWindow &&
+      (s.window < 2 || s.window % 2 != 0 || s.window > kMaxWindowIntervals))
+    throw std::invalid_argument("window must be even and in 2.." +
+                                std::to_string(kMaxWindowIntervals));
   if (!(s.phi > 0.0)) throw std::invalid_argument("phi must be > 0");
   ToKernelGains(gains);
 }
@@ -32,12 +36,27 @@ struct RecordingSink {
 
 }  // namespace
 
+Metrics SimulateRolloutInto(const LoopSetup& setup, const Gains& gains,
+                            const Disturbance& disturbance, double* ring) noexcept {
+  GainsT<double> kg{};
+  kg.delta1 = gains.delta1;
+  kg.delta2 = gains.delta2;
+  kg.K = gains.K;
+  kg.L = gains.L;
+  for (int j = 0; j <= kMaxObserverOrder; ++j)
+    kg.Gamma[j] = j <= gains.Order() ? gains.Gamma[static_cast<std::size_t>(j)] : 0.0;
+  const DisturbanceCoefficients<double> dist = CoefficientsOf(disturbance);
+  MetricsAccumulator<double> metrics(setup.sim);
+  RunClosedLoop(setup, kg, gains.Order(), dist, ring, metrics);
+  return metrics.Result(0);
+}
+
 Metrics SimulateRollout(const LoopSetup& setup, const Gains& gains, const Disturbance& disturbance,
                         const RolloutOptions& options) {
   ValidateRolloutInputs(setup, gains);
   const GainsT<double> kg = ToKernelGains(gains);
   const int q = gains.Order();
-  std::vector<double> ring(static_cast<std::size_t>(q * setup.sim.Rule().RingSize()));
+  std::vector<double> ring(static_cast<std::size_t>(q) * setup.sim.Rule().RingSize());
   const DisturbanceCoefficients<double> dist = CoefficientsOf(disturbance);
   MetricsAccumulator<double> metrics(setup.sim);
   if (options.trajectory) {

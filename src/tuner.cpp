@@ -5,11 +5,14 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
+#include <stdexcept>
 #include <utility>
 
 #include "dobtc/batch.hpp"
 #include "dobtc/disturbance.hpp"
 #include "dobtc/errors.hpp"
+#include "dobtc/evaluation_journal.hpp"
 #include "internal/tune_context.hpp"
 
 namespace dobtc {
@@ -73,6 +76,11 @@ std::optional<Algorithm> AlgorithmFromString(std::string_view s) {
     if (n.name == s) return n.algorithm;
   return std::nullopt;
 }
+std::string AlgorithmNames() {
+  std::string out;
+  for (const auto& n : kAlgorithms) out += (out.empty() ? "" : ", ") + std::string(n.name);
+  return out;
+}
 std::string AlgorithmHelp() {
   std::string out;
   for (const auto& n : kAlgorithms)
@@ -90,9 +98,22 @@ void TuneContext::Count(long n, const Evaluation& e) {
     while (e.cost < cur && !best_live_.compare_exchange_weak(cur, e.cost)) {
     }
   }
-  if (!options_.progress) return;
+  if (!options_.progress && !options_.on_evaluation) return;
   std::lock_guard<std::mutex> lock(mu_);
   const double t = Elapsed();
+  if (options_.on_evaluation) {
+    HistoryRow r;
+    r.evaluation = ++evaluated_;
+    r.elapsed = t;
+    r.stage = stage_;
+    r.cost = e.cost;
+    r.feasible = e.feasible;
+    r.max_violation = e.max_violation;
+    r.best_feasible = best_live_.load();
+    r.gains = e.gains;
+    options_.on_evaluation(r);
+  }
+  if (!options_.progress) return;
   if (t - last_report_ < 0.25 && used_.load() < options_.budget) return;
   last_report_ = t;
   options_.progress(TuneProgress{used_.load(), options_.budget, t, best_live_.load(), stage_});
@@ -144,14 +165,26 @@ void RunRandomStage(TuneContext& ctx, long max_evals, std::uint64_t seed, Trace&
 
 }  // namespace internal
 
-TuneSummary Tune(const Problem& problem, const TuneOptions& options) {
+void CheckTuneInputs(const Problem& problem, const TuneOptions& options) {
   if (options.budget < 1) throw InputError("--budget", 0, "", "must be >= 1");
   const SearchSpace01 space(problem.search, problem.baseline);
   if (space.Dimension() == 0)
     throw InputError(problem.path, 0, "[search]",
                      "nothing to search: give at least one gain a [lo, hi] box");
+  if (options.algorithm == Algorithm::kCeres && problem.sim.switch_function == SwitchFunction::kSgn)
+    throw InputError(problem.path, 0, "[simulation] switch",
+                     "the ceres algorithm needs smooth switching (sat or tanh), not sgn");
+}
+
+TuneSummary Tune(const Problem& problem, const TuneOptions& options) {
+  CheckTuneInputs(problem, options);
+  const SearchSpace01 space(problem.search, problem.baseline);
   const ObjectiveEvaluator evaluator(problem, options.threads);
-  internal::TuneContext ctx(evaluator, space, options, &evaluator);
+  std::optional<JournalingEvaluator> journaled;
+  if (options.journal) journaled.emplace(evaluator, *options.journal);
+  const PointEvaluator& points = journaled ? static_cast<const PointEvaluator&>(*journaled)
+                                           : static_cast<const PointEvaluator&>(evaluator);
+  internal::TuneContext ctx(points, space, options, &evaluator);
   TuneSummary out;
   out.algorithm = std::string(ToString(options.algorithm));
   out.seed = options.seed;
@@ -236,6 +269,21 @@ TuneSummary Tune(const Problem& problem, const TuneOptions& options) {
   }
 
   out.best = ctx.Incumbent();
+  if (out.best.metrics.empty() && !out.best.constraints.empty()) {
+    // Replayed from the journal (which keeps what the optimisers read, not the per-scenario
+    // metrics): simulated again for the report. Deterministic, so the same cost to the bit.
+    const Evaluation full = evaluator.Evaluate(out.best.gains);
+    if (!(full.cost == out.best.cost || (std::isnan(full.cost) && std::isnan(out.best.cost))) ||
+        full.feasible != out.best.feasible)
+      throw std::logic_error("journal replay: the best point's recorded cost " +
+                             std::to_string(out.best.cost) + " differs from its simulation " +
+                             std::to_string(full.cost));
+    out.best.metrics = full.metrics;
+  }
+  if (journaled) {
+    out.replayed = journaled->Replayed();
+    out.simulated = journaled->Simulated();
+  }
   out.found_feasible = out.best.feasible;
   out.history = std::move(ctx.History());
   out.evaluations = ctx.Used();  // budget units: autodiff rollouts are charged too

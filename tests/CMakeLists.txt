@@ -12,6 +12,11 @@ set(DOBTC_TEST_SOURCES
   problem_test.cpp
   stability_test.cpp
   tuner_test.cpp
+  input_file_test.cpp
+  atomic_file_test.cpp
+  output_set_test.cpp
+  evaluation_journal_test.cpp
+  tune_cli_test.cpp
 )
 add_executable(dobtc_tests ${DOBTC_TEST_SOURCES})
 target_link_libraries(dobtc_tests PRIVATE dobtc Ceres::ceres GTest::gtest_main dobtc_warnings)
@@ -24,22 +29,54 @@ gtest_discover_tests(dobtc_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVE
 # dobtc check (tests/stability_test.cpp runs the executable too, for exact exit codes and JSON).
 add_dependencies(dobtc_tests dobtc_cli)
 target_compile_definitions(dobtc_tests PRIVATE DOBTC_CLI_PATH="$<TARGET_FILE:dobtc_cli>")
-add_test(NAME cli.check.passing
-  COMMAND $<TARGET_FILE:dobtc_cli> check tests/support/passing-check.toml
-  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-add_test(NAME cli.check.failing_paper_preset
-  COMMAND $<TARGET_FILE:dobtc_cli> check problems/paper/roll-chirp-sgn.toml
-  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-set_tests_properties(cli.check.failing_paper_preset PROPERTIES WILL_FAIL TRUE)
-add_test(NAME cli.check.missing_file
-  COMMAND $<TARGET_FILE:dobtc_cli> check tests/support/no-such-problem.toml
-  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-set_tests_properties(cli.check.missing_file PROPERTIES WILL_FAIL TRUE)
-add_test(NAME cli.check.json_stdout
-  COMMAND $<TARGET_FILE:dobtc_cli> check tests/support/passing-check.toml --json -
-  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-set_tests_properties(cli.check.json_stdout PROPERTIES
-  PASS_REGULAR_EXPRESSION "\"all_hold\": true")
+# CLI smoke tests with their exact exit status (tests/expect_exit.cmake; see the exit-status
+# table in `dobtc --help`): dobtc_cli_test(NAME STATUS MATCH-REGEX ARGS...), MATCH "" for none.
+function(dobtc_cli_test name status match)
+  string(JOIN "|" args ${ARGN})
+  set(match_arg)
+  if(NOT match STREQUAL "")
+    set(match_arg "-DMATCH=${match}")
+  endif()
+  add_test(NAME ${name}
+    COMMAND ${CMAKE_COMMAND} -DEXPECT=${status} "-DCMD=$<TARGET_FILE:dobtc_cli>|${args}"
+            ${match_arg} -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endfunction()
+set(H tests/support/hostile)
+dobtc_cli_test(cli.check.passing 0 "" check tests/support/passing-check.toml)
+dobtc_cli_test(cli.check.failing_paper_preset 1 "C2" check problems/paper/roll-chirp-sgn.toml)
+dobtc_cli_test(cli.check.missing_file 2 "no-such-problem.toml: cannot open problem file"
+               check tests/support/no-such-problem.toml)
+dobtc_cli_test(cli.check.json_stdout 0 "\"all_hold\": true"
+               check tests/support/passing-check.toml --json -)
+dobtc_cli_test(cli.help.exit_table 0 "128\\+n +killed by signal" tune --help)
+# Hostile inputs (issue 11): each is exit 2 with one line naming the file, line and key.
+dobtc_cli_test(cli.hostile.window_huge 2 "window-huge.toml:4: \\[simulation\\] window: must be <="
+               simulate ${H}/window-huge.toml)
+dobtc_cli_test(cli.hostile.window_beyond_horizon 2 "\\[simulation\\] window: .*longer than the horizon"
+               simulate ${H}/window-beyond-horizon.toml)
+dobtc_cli_test(cli.hostile.scenarios_total 2 "\\[\\[scenario\\]\\] #2 count: the scenarios add up"
+               check ${H}/scenarios-total.toml)
+dobtc_cli_test(cli.hostile.dev_zero 2 "/dev/zero: larger than" check /dev/zero)
+dobtc_cli_test(cli.hostile.directory 2 "problems: is a directory" check problems)
+dobtc_cli_test(cli.hostile.gains_directory 2 "problems: is a directory, not a gains file"
+               simulate tests/support/passing-check.toml --gains problems)
+dobtc_cli_test(cli.hostile.gains_overflow 2 "gains-overflow.json: invalid JSON: .*overflow"
+               simulate tests/support/passing-check.toml --gains ${H}/gains-overflow.json)
+dobtc_cli_test(cli.hostile.gains_duplicate 2 "gains-duplicate.json: K: duplicate key"
+               simulate tests/support/passing-check.toml --gains ${H}/gains-duplicate.json)
+dobtc_cli_test(cli.hostile.F_underflow 2 "F-underflow.toml:3: \\[channel\\] F:"
+               check ${H}/F-underflow.toml)
+dobtc_cli_test(cli.hostile.search_span 2 "\\[search\\] K: the span"
+               tune ${H}/search-span.toml --out ${CMAKE_BINARY_DIR}/never-written)
+dobtc_cli_test(cli.hostile.budget_1e20 2 "--budget: must be an integer"
+               tune tests/support/passing-check.toml --budget 1e20)
+dobtc_cli_test(cli.hostile.seed_negative 2 "--seed: must be an integer"
+               tune tests/support/passing-check.toml --seed -1)
+dobtc_cli_test(cli.hostile.time_limit_nan 2 "--time-limit: must be a finite"
+               tune tests/support/passing-check.toml --time-limit nan)
+dobtc_cli_test(cli.hostile.json_into_directory 2 "--json: is a directory"
+               simulate tests/support/passing-check.toml --json problems)
 
 # dobtc bench --quick: every section present, every plot referenced exists and is non-empty.
 add_test(NAME cli.bench.quick

@@ -329,6 +329,68 @@ TEST(ProblemErrors, OddWindow) {
                    3, "[simulation] window", "must be even");
 }
 
+TEST(ProblemErrors, WindowAboveTheRingCapIsRejectedBeforeAnyAllocation) {
+  // 1e9 and INT_MAX - 1 used to reach the batch kernel and abort in its parallel region.
+  for (const char* w : {"1000000000", "2147483646", "1000002"})
+    ExpectInputError("[simulation]\nquadrature = \"simpson-window\"\nwindow = " +
+                         std::string(w) + "\n" + kMinimal,
+                     3, "[simulation] window", "must be <= 1000000 intervals");
+}
+
+TEST(ProblemErrors, WindowLongerThanTheHorizonIsRejected) {
+  // T = 0.1, h = 1e-4: N = 1000 samples, 999 intervals; the window must fit in them.
+  ExpectInputError("[simulation]\nT = 0.1\nquadrature = \"simpson-window\"\nwindow = 1000\n" +
+                       std::string(kMinimal),
+                   4, "[simulation] window", "longer than the horizon (N - 1 = 999 intervals");
+  // The default window (1000) too, when the quadrature asks for it: named at the table.
+  ExpectInputError("[simulation]\nT = 0.05\nquadrature = \"simpson-window\"\n" +
+                       std::string(kMinimal),
+                   1, "[simulation] window", "longer than the horizon");
+  const Problem ok = ParseProblem("[simulation]\nT = 0.1\nquadrature = \"simpson-window\"\n"
+                                  "window = 998\n" + std::string(kMinimal), kSource);
+  EXPECT_EQ(ok.sim.window, 998);
+  // Other quadratures ignore the window: a short horizon with the default is fine.
+  EXPECT_NO_THROW(ParseProblem("[simulation]\nT = 0.05\n" + std::string(kMinimal), kSource));
+}
+
+TEST(ProblemErrors, ScenarioCountIsCappedInTotalBeforeExpansion) {
+  // Two blocks of 600000 are each allowed, together 1.2e6 > 1e6: rejected at the second block
+  // before any scenario is drawn (this used to expand 200 blocks into 2.4 GB).
+  const std::string block = "[[scenario]]\nfamily = \"ramp\"\nd0 = [0, 1]\ncount = 600000\n";
+  ExpectInputError(block + block + std::string(kMinimal).substr(std::string(kMinimal).find("[gains]")),
+                   8, "[[scenario]] #2 count",
+                   "the scenarios add up to 1200000 rollouts per evaluation, more than the "
+                   "1000000 allowed");
+}
+
+TEST(ProblemErrors, SearchBoxWhoseSpanOverflowsIsRejected) {
+  ExpectInputError(std::string(kMinimal) + "[search]\nK = [-1e308, 1e308]\n", 11, "[search] K",
+                   "the span hi - lo of [-1e+308, 1e+308] overflows");
+  ExpectInputError(std::string(kMinimal) + "[search]\nL = [1e-300, 1e300]\n", 11, "[search] L",
+                   "the ratio hi / lo");
+  ExpectInputError(std::string(kMinimal) + "[search]\nGamma = [[-1e308, 1e308]]\n", 11,
+                   "[search] Gamma[0]", "overflows");
+}
+
+TEST(ProblemErrors, DisturbanceVectorWhosePseudoInverseIsNotFiniteIsRejected) {
+  ExpectInputError("[channel]\nF = [1e-300, 0]\n" + std::string(kMinimal), 2, "[channel] F",
+                   "F+ = F^T/(F^T F) is not a finite number");
+  ExpectInputError("[channel]\nF = [1e200, 1e200]\n" + std::string(kMinimal), 2, "[channel] F",
+                   "under- or overflows");
+}
+
+TEST(ProblemErrors, ControlCharactersInKeysAndStringsAreEscaped) {
+  // A quoted TOML key may hold a newline; the message must stay one line.
+  const std::string msg =
+      ExpectInputError("[model]\n\"m\\nx\" = 1\n" + std::string(kMinimal), 2, "");
+  EXPECT_NE(msg.find("[model] m\\nx: unknown key"), std::string::npos) << msg;
+  EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+  const std::string s =
+      ExpectInputError("[channel]\nname = \"ro\\nll\"\n" + std::string(kMinimal), 2,
+                       "[channel] name", "unknown value \"ro\\nll\"");
+  EXPECT_EQ(s.find('\n'), std::string::npos) << s;
+}
+
 TEST(ProblemErrors, ScenarioRangeLoAboveHi) {
   ExpectInputError(R"([[scenario]]
 family = "constant"
@@ -502,7 +564,7 @@ TEST(ProblemFile, MissingFileNamesThePath) {
     LoadProblem(path);
     FAIL() << "expected an InputError";
   } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), path + ": cannot open problem file");
+    EXPECT_EQ(std::string(e.what()), path + ": cannot open problem file: No such file or directory");
   }
 }
 

@@ -237,7 +237,9 @@ TEST(CheckGains, C1FailsOnTheMarginalCaseWithZeroMargin) {
     EXPECT_EQ(c1->margin, 0.0) << G[0];
     EXPECT_TRUE(std::isinf(r.slowest_time_constant));
   }
-  const Criterion* unstable = CheckGains(p, MakeGains(5, 0.1, 200, 10, {2, 3, 7})).Find("C1");
+  // The report is kept: Find returns a pointer into it (a temporary's would dangle).
+  const StabilityReport unstable_report = CheckGains(p, MakeGains(5, 0.1, 200, 10, {2, 3, 7}));
+  const Criterion* unstable = unstable_report.Find("C1");
   EXPECT_FALSE(unstable->holds);
   EXPECT_LT(unstable->margin, 0.0);
   EXPECT_GT(unstable->value, 0.0);
@@ -267,7 +269,8 @@ TEST(CheckGains, C4TakesTheSmallestOfTheGainsAndEta) {
   const Problem p = MakeProblem();
   EXPECT_DOUBLE_EQ(CheckGains(p, MakeGains(5, 0.1, 25, 5, {600, 20})).Find("C4")->margin, 0.1);
   // eta = delta1 F11 + delta2 F21 = 1 * 4 - 1 * 6 = -2 is the smallest.
-  const Criterion* c4 = CheckGains(p, MakeGains(1, -1, 25, 5, {600, 20})).Find("C4");
+  const StabilityReport r4 = CheckGains(p, MakeGains(1, -1, 25, 5, {600, 20}));
+  const Criterion* c4 = r4.Find("C4");
   EXPECT_DOUBLE_EQ(c4->margin, -2);
   EXPECT_FALSE(c4->holds);
   EXPECT_NE(c4->note.find("eta = -2"), std::string::npos) << c4->note;
@@ -275,12 +278,15 @@ TEST(CheckGains, C4TakesTheSmallestOfTheGainsAndEta) {
 }
 
 TEST(CheckGains, C5FlagsThePrintedFplusAndNamesThePseudoInverse) {
-  const Criterion* ok = CheckGains(MakeProblem(), MakeProblem().baseline).Find("C5");
+  const Problem paper = MakeProblem();
+  const StabilityReport ok_report = CheckGains(paper, paper.baseline);
+  const Criterion* ok = ok_report.Find("C5");
   EXPECT_TRUE(ok->holds);
   EXPECT_NEAR(ok->value, 1.0, 1e-15);
 
   const Problem printed = MakeProblem("", "Fplus = [1.6, 0.8]\n");
-  const Criterion* c5 = CheckGains(printed, printed.baseline).Find("C5");
+  const StabilityReport printed_report = CheckGains(printed, printed.baseline);
+  const Criterion* c5 = printed_report.Find("C5");
   EXPECT_FALSE(c5->holds);
   EXPECT_NEAR(c5->value, 11.2, 1e-12);  // 1.6 * 4 + 0.8 * 6
   EXPECT_NEAR(c5->margin, 1e-9 - 10.2, 1e-12);
@@ -290,7 +296,8 @@ TEST(CheckGains, C5FlagsThePrintedFplusAndNamesThePseudoInverse) {
   const Problem stated = MakeProblem("", "Fplus = [0.07692307692307693, 0.11538461538461539]\n");
   EXPECT_TRUE(CheckGains(stated, stated.baseline).Find("C5")->holds);
   const Problem left = MakeProblem("", "Fplus = [0.25, 0.0]\n");  // F+ F = 1, not Moore-Penrose
-  const Criterion* l5 = CheckGains(left, left.baseline).Find("C5");
+  const StabilityReport left_report = CheckGains(left, left.baseline);
+  const Criterion* l5 = left_report.Find("C5");
   EXPECT_TRUE(l5->holds);
   EXPECT_NE(l5->note.find("left inverse"), std::string::npos) << l5->note;
 }
@@ -298,7 +305,8 @@ TEST(CheckGains, C5FlagsThePrintedFplusAndNamesThePseudoInverse) {
 TEST(CheckGains, D1IsTheSampledReachingLawBound) {
   // sat: (K + L/phi) h = (25 + 50 / 0.01) 1e-4 = 0.5025.
   const Problem sat = MakeProblem("switch = \"sat\"\nphi = 0.01\nh = 1e-4\n");
-  const Criterion* d1 = CheckGains(sat, MakeGains(5, 0.1, 25, 50, {50})).Find("D1");
+  const StabilityReport r1 = CheckGains(sat, MakeGains(5, 0.1, 25, 50, {50}));
+  const Criterion* d1 = r1.Find("D1");
   EXPECT_NEAR(d1->value, 0.5025, kExact);
   EXPECT_NEAR(d1->margin, 1.4975, kExact);
   EXPECT_TRUE(d1->holds);

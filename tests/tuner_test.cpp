@@ -277,24 +277,4 @@ TEST(TuneCli, RejectsBadInputWithExitTwo) {
 }  // namespace
 }  // namespace dobtc
 
-namespace dobtc {
-namespace {
-
-TEST(TuneCli, CtrlCStopsCleanlyAndWritesTheBestPointSoFar) {
-  // SIGINT after 2 s of a run that would take minutes: exit 0, the three files, "interrupted".
-  const std::string out = ::testing::TempDir() + "dobtc-tune-sigint";
-  std::filesystem::remove_all(out);
-  const auto r = testing::RunCli("tune problems/robust/roll.toml --budget 100000 --quiet --out " +
-                                 out + " & pid=$!; sleep 2; kill -INT $pid; wait $pid");
-  ASSERT_EQ(r.status, 0) << r.output;
-  std::ifstream sj(out + "/summary.json");
-  const nlohmann::json s = nlohmann::json::parse(sj);
-  EXPECT_TRUE(s["interrupted"].get<bool>());
-  EXPECT_LT(s["evaluations"].get<long>(), 100000);
-  EXPECT_TRUE(std::filesystem::exists(out + "/history.csv"));
-  EXPECT_EQ(std::filesystem::exists(out + "/gains.json"), s["found_feasible"].get<bool>());
-  std::filesystem::remove_all(out);
-}
-
-}  // namespace
-}  // namespace dobtc
+// The signal tests (Ctrl-C, SIGTERM, SIGHUP, SIGKILL + --resume) are in tune_cli_test.cpp.

@@ -19,11 +19,36 @@ class InputError : public std::runtime_error {
 
   static std::string Format(const std::string& file, int line, const std::string& key,
                             const std::string& what) {
-    std::string s = file;
+    std::string s = OneLine(file);
     if (line > 0) s += ":" + std::to_string(line);
     s += ": ";
-    if (!key.empty()) s += key + ": ";
-    return s + what;
+    if (!key.empty()) s += OneLine(key) + ": ";
+    return s + OneLine(what);
+  }
+
+  /// `text` with control characters escaped (\n, \t, \r, \xNN), so that an error naming a
+  /// hostile key, value or path stays one line on stderr.
+  static std::string OneLine(const std::string& text) {
+    std::string out;
+    out.reserve(text.size());
+    for (const char c : text) {
+      const unsigned char u = static_cast<unsigned char>(c);
+      if (c == '\n') {
+        out += "\\n";
+      } else if (c == '\t') {
+        out += "\\t";
+      } else if (c == '\r') {
+        out += "\\r";
+      } else if (u < 0x20 || u == 0x7f) {
+        static const char kHex[] = "0123456789abcdef";
+        out += "\\x";
+        out += kHex[u >> 4];
+        out += kHex[u & 15];
+      } else {
+        out += c;
+      }
+    }
+    return out;
   }
 };
 

@@ -44,7 +44,12 @@ GainsT<double> ToKernelGains(const Gains& g);
 /// Parses {"delta1", "delta2", "K", "L", "Gamma"}; `where` names the source in messages.
 /// Throws dobtc::InputError on a missing or mistyped key or an unknown key.
 Gains GainsFromJson(const nlohmann::json& j, const std::string& where);
-/// Reads a gains JSON file (throws InputError naming the file).
+/// Parses JSON text strictly (duplicate keys, numbers out of double range and syntax errors are
+/// InputErrors naming `source`).
+nlohmann::json ParseJsonStrict(const std::string& text, const std::string& source);
+/// Parses gains JSON text (ParseJsonStrict, then GainsFromJson).
+Gains ParseGainsJson(const std::string& text, const std::string& source);
+/// Reads a gains JSON file, at most 1 MiB (throws InputError naming the file).
 Gains LoadGainsFile(const std::string& path);
 
 }  // namespace dobtc

@@ -74,8 +74,9 @@ struct Problem {
   LoopSetup Setup() const;
 };
 
-/// Reads and validates a problem file. Throws InputError ("file:line: [section] key: what").
-Problem LoadProblem(const std::string& path);
+/// Reads (at most 4 MiB) and validates a problem file. Throws InputError ("file:line: [section]
+/// key: what"). `text`, if given, receives the file's content (tune hashes it for its journal).
+Problem LoadProblem(const std::string& path, std::string* text = nullptr);
 /// Same, from text; `source` names it in messages.
 Problem ParseProblem(const std::string& toml_text, const std::string& source);
 

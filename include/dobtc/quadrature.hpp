@@ -12,10 +12,17 @@
 ///   trapezoid       S_k = S_{k-1} + h/2 (y_{k-1} + y_k)  (a discrete integrator)
 ///   euler           S_k = S_{k-1} + h y_{k-1}, S_0 = 0   (rectangle rule)
 
+#include <cstddef>
+
 #include "dobtc/enums.hpp"
 #include "dobtc/scalar.hpp"
 
 namespace dobtc {
+
+/// Largest simpson-window n accepted (problem files and ValidateRolloutInputs): the ring holds
+/// n + 1 entries per integral and lane, 1e6 is 100 s at h = 1e-4 and ~256 MB per 8-lane work
+/// item at q = 4, so a larger n is taken for a typo rather than allocated.
+constexpr int kMaxWindowIntervals = 1'000'000;
 
 /// The rule and its step, shared by every lane of a batch (uniform control flow).
 struct QuadratureRule {
@@ -24,7 +31,11 @@ struct QuadratureRule {
   double h = 1e-4;
 
   /// Ring entries one accumulator needs (0 unless simpson-window).
-  int RingSize() const { return kind == Quadrature::kSimpsonWindow ? window + 1 : 0; }
+  /// Computed in size_t: window is validated (<= kMaxWindowIntervals) but never trusted here.
+  std::size_t RingSize() const {
+    return kind == Quadrature::kSimpsonWindow && window > 0 ? static_cast<std::size_t>(window) + 1
+                                                            : 0;
+  }
 };
 
 /// The running state of one quadrature over one signal. T: double, Pack<N> or a Jet.

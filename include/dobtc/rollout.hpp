@@ -27,7 +27,14 @@ struct RolloutOptions {
 Metrics SimulateRollout(const LoopSetup& setup, const Gains& gains, const Disturbance& disturbance,
                         const RolloutOptions& options = {});
 
-/// Checks the simulation options (h > 0, T >= h, window even >= 2, phi > 0) and the gains'
+/// The same rollout without validation or allocation, for callers that validated the inputs
+/// (ValidateRolloutInputs) and own the simpson-window ring of q * sim.Rule().RingSize()
+/// entries (null when that is 0). Never throws: the batch kernel calls it in parallel regions.
+Metrics SimulateRolloutInto(const LoopSetup& setup, const Gains& gains,
+                            const Disturbance& disturbance, double* ring) noexcept;
+
+/// Checks the simulation options (h > 0, T >= h, N <= kMaxRolloutSteps, window even in
+/// 2..kMaxWindowIntervals, phi > 0) and the gains'
 /// order; throws std::invalid_argument naming the field.
 void ValidateRolloutInputs(const LoopSetup& setup, const Gains& gains);
 

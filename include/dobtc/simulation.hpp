@@ -12,6 +12,10 @@
 
 namespace dobtc {
 
+/// N = round(T/h) above this is taken for a typo (and keeps std::lround far from overflow):
+/// 1e9 samples is about an hour per rollout at the kernel's speed.
+constexpr double kMaxRolloutSteps = 1e9;
+
 struct SimulationOptions {
   double h = 1e-4;                              ///< sample period [s], > 0
   double T = 10.0;                              ///< horizon [s], >= h

@@ -31,6 +31,8 @@ enum class Algorithm {
 };
 std::string_view ToString(Algorithm a);
 std::optional<Algorithm> AlgorithmFromString(std::string_view s);
+/// The names, comma-separated, for one-line messages.
+std::string AlgorithmNames();
 /// Every name with a one-line description, for --help.
 std::string AlgorithmHelp();
 
@@ -42,15 +44,7 @@ struct TuneProgress {
   std::string stage;
 };
 
-struct TuneOptions {
-  Algorithm algorithm = Algorithm::kPipeline;
-  long budget = 3000;          ///< objective evaluations (each simulates every scenario)
-  double time_limit = 0;       ///< [s]; 0 = none
-  std::uint64_t seed = 1;
-  int threads = 2;
-  std::function<void(const TuneProgress&)> progress;  ///< called now and then (any thread)
-  const std::atomic<bool>* stop = nullptr;            ///< set to stop early (Ctrl-C)
-};
+class EvaluationJournal;
 
 /// One evaluated point, for history.csv.
 struct HistoryRow {
@@ -62,6 +56,21 @@ struct HistoryRow {
   double max_violation = 0;
   double best_feasible = 0;  ///< best feasible cost up to and including this row
   Gains gains;
+};
+
+struct TuneOptions {
+  Algorithm algorithm = Algorithm::kPipeline;
+  long budget = 3000;          ///< objective evaluations (each simulates every scenario)
+  double time_limit = 0;       ///< [s]; 0 = none
+  std::uint64_t seed = 1;
+  int threads = 2;
+  std::function<void(const TuneProgress&)> progress;  ///< called now and then (any thread)
+  const std::atomic<bool>* stop = nullptr;            ///< set to stop early (Ctrl-C)
+  /// If set, every evaluation is appended to it and its recorded evaluations are replayed
+  /// instead of simulated (evaluation_journal.hpp: `tune --resume`).
+  EvaluationJournal* journal = nullptr;
+  /// Called once per evaluated point, in evaluation order, serialised (the live history.csv).
+  std::function<void(const HistoryRow&)> on_evaluation;
 };
 
 struct TuneSummary {
@@ -76,7 +85,14 @@ struct TuneSummary {
   std::string termination;     ///< why it stopped, in words
   std::vector<std::string> stages;  ///< what ran, with a result each ("ceres: kept", ...)
   std::vector<HistoryRow> history;
+  long replayed = 0;   ///< evaluations answered from the journal (--resume)
+  long simulated = 0;  ///< evaluations simulated (with a journal)
 };
+
+/// Throws the InputErrors Tune would throw before searching (nothing to search; the ceres
+/// algorithm with sgn switching; a budget < 1), so that a caller can check before it prepares
+/// outputs.
+void CheckTuneInputs(const Problem& problem, const TuneOptions& options);
 
 /// Runs the search. Throws InputError if the problem has nothing to search.
 TuneSummary Tune(const Problem& problem, const TuneOptions& options);

@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
+#include "dobtc/atomic_file.hpp"
 #include "dobtc/errors.hpp"
 #include "dobtc/json_io.hpp"
 #include "dobtc/problem.hpp"
@@ -273,6 +274,8 @@ int RunCheck(const CheckArgs& a) {
     c.gains = gains_given ? override_gains : c.problem.baseline;
     rows.push_back(std::move(c));
   }
+  if (!a.json.empty()) CheckOutputPath(a.json, "--json");  // before the work, not after
+  if (!a.markdown.empty()) CheckOutputPath(a.markdown, "--markdown");
   bool all_hold = true;
   for (Checked& c : rows) {
     c.report = CheckStability(c.problem, c.gains, a.threads);
@@ -314,11 +317,14 @@ Command AddCheckCommand(CLI::App& app) {
       "law, D2 sampled observer spectral radius < 1. Exit 0 if all hold, 1 if any fails.");
   sub->add_option("problem", a->problems, "problem file(s) (TOML, SPEC 8)")->required();
   sub->add_option("--gains", a->gains,
-                  "gains JSON {delta1, delta2, K, L, Gamma} replacing every problem's [gains]");
+                  "gains JSON {delta1, delta2, K, L, Gamma} replacing every problem's [gains]")
+      ->check(NonEmptyPath);
   sub->add_option("--json", a->json,
-                  "write the report as JSON (an array for several problems), - for stdout");
+                  "write the report as JSON (an array for several problems), - for stdout")
+      ->check(NonEmptyPath);
   sub->add_option("--markdown", a->markdown,
-                  "write a markdown table (one row per problem) with a summary, - for stdout");
+                  "write a markdown table (one row per problem) with a summary, - for stdout")
+      ->check(NonEmptyPath);
   CLI::Option* threads =
       sub->add_option("--threads", a->threads,
                       "OpenMP threads for C6 (results do not depend on it)")

@@ -1,7 +1,6 @@
 #pragma once
 // The subcommands of the dobtc executable. Each Add*Command registers its options on `app`
-// and returns the function that runs it (exit status: 0 ok, 1 criterion/feasibility failure,
-// 2 bad input). Only src/cli includes CLI11: the library never sees flags.
+// and returns the function that runs it (exit status: kExitStatusHelp). Only src/cli includes CLI11: the library never sees flags.
 
 #include <functional>
 #include <string>
@@ -24,7 +23,14 @@ Command AddCheckCommand(CLI::App& app);
 Command AddTuneCommand(CLI::App& app);
 Command AddBenchCommand(CLI::App& app);
 
-/// Writes `text` to `path` atomically, or to stdout if path is "-".
+/// A CLI11 check for path options: "" when fine, else the error (an empty path is one).
+std::string NonEmptyPath(const std::string& path);
+
+/// The exit-status table, the epilog of every command's --help (README has the same table).
+extern const char* const kExitStatusHelp;
+
+/// Writes `text` to `path` (atomic_file.hpp: atomically for regular files, through for links,
+/// FIFOs and devices), or to stdout if path is "-".
 void WriteOutput(const std::string& path, const std::string& text);
 
 }  // namespace dobtc::cli

@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <iostream>
+#include <new>
 #include <vector>
 
 #include "cli/commands.hpp"
@@ -13,10 +14,26 @@
 
 namespace dobtc::cli {
 
+const char* const kExitStatusHelp =
+    "Exit status (every command):\n"
+    "  0    success (tune: also a run stopped by Ctrl-C, SIGTERM, SIGHUP or --time-limit\n"
+    "       that found a feasible point; summary.json says \"interrupted\": true)\n"
+    "  1    check: a criterion fails; simulate: a rollout diverges; tune: no feasible point\n"
+    "  2    bad input or an unusable output path: one line on stderr naming the file, the\n"
+    "       line and the key (or the option)\n"
+    "  3    internal error (a bug, or out of memory): one line on stderr\n"
+    "  128+n  killed by signal n before it could finish (a second Ctrl-C: 130, SIGKILL: 137);\n"
+    "       tune --resume DIR continues such a run";
+
+std::string NonEmptyPath(const std::string& path) {
+  return path.empty() ? "empty path (give a file name)" : "";
+}
+
 void WriteOutput(const std::string& path, const std::string& text) {
   if (path == "-") {
     std::cout << text;
     std::cout.flush();
+    if (!std::cout) throw InputError("-", 0, "", "cannot write to stdout");
   } else {
     WriteFileAtomically(path, text);
   }
@@ -29,13 +46,17 @@ int main(int argc, char** argv) {
       "dobtc: disturbance-observer-based sliding-mode tracking control of a quadrotor\n"
       "(Ahmed et al., IEEE Access 2020): simulate, check stability criteria, tune gains,\n"
       "benchmark. Problems are TOML files (see problems/ and SPEC.md section 8).\n"
-      "Exit status: 0 success, 1 a criterion fails / no feasible point, 2 bad input.",
+      "Exit status: 0 success, 1 a criterion fails / no feasible point, 2 bad input\n"
+      "(see the table below).",
       "dobtc"};
+  app.footer(dobtc::cli::kExitStatusHelp);
   app.require_subcommand(1);
   app.set_version_flag("--version", "dobtc 0.1.0");
   const std::vector<dobtc::cli::Command> commands{
       dobtc::cli::AddSimulateCommand(app), dobtc::cli::AddCheckCommand(app),
       dobtc::cli::AddTuneCommand(app), dobtc::cli::AddBenchCommand(app)};
+  for (const auto& c : commands) c.app->footer(dobtc::cli::kExitStatusHelp);
+  using dobtc::InputError;
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -45,20 +66,26 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "dobtc: " << e.what() << " (see dobtc --help)\n";
+    std::cerr << "dobtc: " << InputError::OneLine(e.what()) << " (see dobtc --help)\n";
     return 2;
   }
   try {
     for (const auto& c : commands)
       if (c.app->parsed()) return c.run();
-  } catch (const dobtc::InputError& e) {
-    std::cerr << "dobtc: " << e.what() << "\n";
+  } catch (const InputError& e) {
+    std::cerr << "dobtc: " << e.what() << "\n";  // already one line (errors.hpp)
     return 2;
   } catch (const std::invalid_argument& e) {
-    std::cerr << "dobtc: " << e.what() << "\n";
+    std::cerr << "dobtc: " << InputError::OneLine(e.what()) << "\n";
     return 2;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "dobtc: internal error: out of memory\n";
+    return 3;
   } catch (const std::exception& e) {
-    std::cerr << "dobtc: error: " << e.what() << "\n";
+    std::cerr << "dobtc: internal error: " << InputError::OneLine(e.what()) << "\n";
+    return 3;
+  } catch (...) {
+    std::cerr << "dobtc: internal error: unknown exception\n";
     return 3;
   }
   return 2;

@@ -11,6 +11,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/tables.hpp"
+#include "dobtc/atomic_file.hpp"
 #include "dobtc/json_io.hpp"
 #include "dobtc/batch.hpp"
 #include "dobtc/errors.hpp"
@@ -19,6 +20,10 @@
 
 namespace dobtc::cli {
 namespace {
+
+/// --trajectory rows above this are taken for a mistake: 2e6 rows are ~130 MB in memory and
+/// ~300 MB of CSV (20 times the default problem's 1e5 samples).
+constexpr long kMaxTrajectoryRows = 2'000'000;
 
 struct SimulateArgs {
   std::string problem, gains, json, trajectory;
@@ -45,6 +50,22 @@ int RunSimulate(const SimulateArgs& a) {
   if (a.scenario < 0 || a.scenario >= static_cast<int>(problem.scenarios.size()))
     throw InputError("--scenario", 0, "", "must be in 0.." +
                                               std::to_string(problem.scenarios.size() - 1));
+  // Outputs are checked before any work, and the trajectory's size before it is allocated.
+  if (!a.json.empty()) CheckOutputPath(a.json, "--json");
+  if (!a.trajectory.empty()) {
+    CheckOutputPath(a.trajectory, "--trajectory");
+    const long rows = setup.sim.Steps() / a.stride + 1;
+    if (rows > kMaxTrajectoryRows)
+      throw InputError("--stride", 0, "",
+                       "the trajectory would have " + std::to_string(rows) + " rows (N = " +
+                           std::to_string(setup.sim.Steps()) + " samples, stride " +
+                           std::to_string(a.stride) + "), more than the " +
+                           std::to_string(kMaxTrajectoryRows) + " allowed: use --stride " +
+                           std::to_string(setup.sim.Steps() / kMaxTrajectoryRows + 1) +
+                           " or more");
+  }
+  if (a.json == "-" && a.trajectory == "-")
+    throw InputError("--json/--trajectory", 0, "", "only one of them can be - (stdout)");
   const std::vector<Metrics> metrics =
       SimulateBatch(setup, {gains}, problem.scenarios, BatchOptions{a.threads, false});
 
@@ -90,10 +111,13 @@ Command AddSimulateCommand(CLI::App& app) {
       "metrics (ISE, IAE, ITAE, est_rms, effort, u_max, tv_per_s, ss_err). Exit 1 if any\n"
       "rollout diverges.");
   sub->add_option("problem", a->problem, "problem file (TOML, SPEC 8)")->required();
-  sub->add_option("--gains", a->gains, "gains JSON {delta1, delta2, K, L, Gamma} overriding [gains]");
-  sub->add_option("--json", a->json, "write the metrics as JSON to this file, or - for stdout");
+  sub->add_option("--gains", a->gains, "gains JSON {delta1, delta2, K, L, Gamma} overriding [gains]")
+      ->check(NonEmptyPath);
+  sub->add_option("--json", a->json, "write the metrics as JSON to this file, or - for stdout")
+      ->check(NonEmptyPath);
   sub->add_option("--trajectory", a->trajectory,
-                  "write one scenario's trajectory as CSV (t,r,xa,xb,U,d,dhat,zeta)");
+                  "write one scenario's trajectory as CSV (t,r,xa,xb,U,d,dhat,zeta)")
+      ->check(NonEmptyPath);
   sub->add_option("--scenario", a->scenario, "scenario index for --trajectory")
       ->capture_default_str();
   sub->add_option("--stride", a->stride, "keep every n-th sample in --trajectory")

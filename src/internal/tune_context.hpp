@@ -119,6 +119,7 @@ class TuneContext {
   std::mutex mu_;
   std::string stage_;
   double last_report_ = -1.0;
+  long evaluated_ = 0;  ///< points counted so far (on_evaluation's numbering)
   Evaluation incumbent_;
   bool has_incumbent_ = false;
   std::vector<HistoryRow> history_;

@@ -13,9 +13,11 @@ struct CliResult {
   std::string output;   ///< stdout and stderr together
 };
 
-inline CliResult RunCli(const std::string& args) {
-  const std::string cmd = std::string("cd '") + DOBTC_SOURCE_DIR + "' && '" + DOBTC_CLI_PATH +
-                          "' " + args + " 2>&1";
+/// Runs `sh -c script` with $DOBTC set to the executable, in `dir`; stdout and stderr captured.
+/// The exit status is -1 if the shell was killed by a signal.
+inline CliResult RunShellIn(const std::string& dir, const std::string& script) {
+  const std::string cmd = std::string("cd '") + dir + "' && DOBTC='" + DOBTC_CLI_PATH +
+                          "' && export DOBTC && { " + script + "\n} 2>&1";
   CliResult r;
   FILE* p = ::popen(cmd.c_str(), "r");
   if (!p) return r;
@@ -25,6 +27,11 @@ inline CliResult RunCli(const std::string& args) {
   const int st = ::pclose(p);
   r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
   return r;
+}
+
+/// Runs the dobtc executable with `args` (shell words) from the source directory.
+inline CliResult RunCli(const std::string& args) {
+  return RunShellIn(DOBTC_SOURCE_DIR, "\"$DOBTC\" " + args);
 }
 
 }  // namespace dobtc::testing

@@ -1,0 +1,103 @@
+#pragma once
+/// \file evaluation_journal.hpp
+/// No work lost to a kill: every evaluation of a tuning run is appended to a journal, in
+/// evaluation order, with the point and what the optimisers read back (cost, feasibility, the
+/// largest violation and every constraint value) written exactly (C99 hex floats, "%a").
+/// `tune --resume DIR` reads the journal and wraps the run's PointEvaluator in a
+/// JournalingEvaluator that answers recorded points from the journal instead of simulating
+/// them. An evaluation is a deterministic function of the point (batch.hpp: bit-identical for
+/// any thread count and path), and so are the optimisers given the answers, so the resumed run
+/// retraces the killed one exactly, reaches its last recorded point without a rollout, and
+/// continues to the same gains as an uninterrupted run.
+///
+/// File format (text, one record per line, appended and flushed after every evaluation, so a
+/// SIGKILL loses at most the evaluation in flight; a torn last line is ignored and cut off):
+///   line 1:  {"format": "dobtc-journal-1", ...header JSON: the run's problem and options}
+///   then:    E <n> <point: n hex floats> <cost> <feasible 0|1> <max_violation> <m> <m constraints>
+/// Points are keyed bit for bit; a replayed Evaluation has no per-scenario metrics (they are
+/// not what the optimisers read; Tune re-simulates the final best point for its report).
+
+#include <cstdint>
+#include <cstdio>
+#include <mutex>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "dobtc/objective.hpp"
+
+namespace dobtc {
+
+/// The flat, exact form of a point: delta1, delta2, K, L, Gamma_0..Gamma_q.
+std::vector<double> PointOf(const Gains& g);
+
+class EvaluationJournal {
+ public:
+  /// Creates `path` (truncating it) with `header` as its first line.
+  static EvaluationJournal Create(const std::string& path, const nlohmann::json& header);
+  /// Opens an existing journal to continue it: reads the header and every complete record,
+  /// cuts a torn last line off, and appends after the last good record. Throws InputError
+  /// naming the path if it is not a journal.
+  static EvaluationJournal Resume(const std::string& path);
+
+  EvaluationJournal(EvaluationJournal&& o) noexcept;
+  EvaluationJournal& operator=(EvaluationJournal&&) = delete;
+  EvaluationJournal(const EvaluationJournal&) = delete;
+  ~EvaluationJournal();
+
+  const nlohmann::json& Header() const { return header_; }
+  const std::string& Path() const { return path_; }
+  /// The records read by Resume (in evaluation order).
+  const std::vector<Evaluation>& Recorded() const { return recorded_; }
+
+  /// Appends one evaluation and flushes it to the kernel (survives a SIGKILL of the process).
+  /// Thread-safe.
+  void Append(const Evaluation& e);
+  /// fsync (for a power loss, not needed against kills); called before the output set commits.
+  void Sync();
+
+ private:
+  EvaluationJournal(std::string path, std::FILE* f, nlohmann::json header)
+      : path_(std::move(path)), file_(f), header_(std::move(header)) {}
+  std::string path_;
+  std::FILE* file_ = nullptr;
+  nlohmann::json header_;
+  std::vector<Evaluation> recorded_;
+  std::mutex mu_;
+};
+
+/// A PointEvaluator that replays a journal's records and appends every new evaluation to it.
+/// Thread-safe like the evaluator it wraps (the tuner's independent starts share it).
+class JournalingEvaluator : public PointEvaluator {
+ public:
+  JournalingEvaluator(const PointEvaluator& inner, EvaluationJournal& journal);
+
+  Evaluation Evaluate(const Gains& gains) const override;
+  std::vector<Evaluation> EvaluateMany(const std::vector<Gains>& gains) const override;
+  const std::vector<std::string>& ConstraintNames() const override {
+    return inner_.ConstraintNames();
+  }
+  const Evaluation& Baseline() const override { return inner_.Baseline(); }
+
+  /// Calls answered from the journal, and how many of them came in the journal's own order
+  /// (all of them when the search evaluates in a deterministic order).
+  long Replayed() const;
+  long ReplayedInOrder() const;
+  /// Calls answered by the inner evaluator (and appended).
+  long Simulated() const;
+
+ private:
+  /// The recorded answer for `gains`, if any (consumes nothing: answers are pure functions).
+  bool Lookup(const Gains& gains, Evaluation* out) const;
+
+  const PointEvaluator& inner_;
+  EvaluationJournal& journal_;
+  std::unordered_map<std::string, std::size_t> index_;  ///< exact point bytes -> record
+  mutable std::mutex mu_;
+  mutable std::size_t next_in_order_ = 0;
+  mutable long replayed_ = 0, replayed_in_order_ = 0, simulated_ = 0;
+};
+
+}  // namespace dobtc

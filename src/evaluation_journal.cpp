@@ -1,0 +1,242 @@
+#include "dobtc/evaluation_journal.hpp"
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <utility>
+
+#include "dobtc/errors.hpp"
+#include "dobtc/input_file.hpp"
+
+namespace dobtc {
+namespace {
+
+constexpr const char* kFormat = "dobtc-journal-1";
+/// A journal of a 1e6-evaluation run with a few dozen constraints is ~1 GB; more is not one.
+constexpr std::uintmax_t kMaxJournalBytes = std::uintmax_t{4} << 30;
+/// Entries of one record above this are not a record of this tool (points have <= 9 entries,
+/// constraints a few per scenario).
+constexpr long kMaxRecordEntries = 1L << 22;
+
+std::string Key(const std::vector<double>& point) {
+  return std::string(reinterpret_cast<const char*>(point.data()), point.size() * sizeof(double));
+}
+
+void AppendHex(std::string& out, double x) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, " %a", x);
+  out += buf;
+}
+
+/// Parses one record line (without its '\n'); false if it is not a complete record.
+bool ParseRecord(const char* s, Evaluation* e) {
+  auto skip = [&] {
+    while (*s == ' ') ++s;
+  };
+  auto number = [&](double* x) {
+    skip();
+    char* end = nullptr;
+    errno = 0;
+    *x = std::strtod(s, &end);
+    if (end == s) return false;
+    s = end;
+    return true;
+  };
+  auto count = [&](long* n) {
+    skip();
+    char* end = nullptr;
+    *n = std::strtol(s, &end, 10);
+    if (end == s || *n < 0 || *n > kMaxRecordEntries) return false;
+    s = end;
+    return true;
+  };
+  skip();
+  if (*s != 'E') return false;
+  ++s;
+  long n = 0;
+  if (!count(&n) || n < 5) return false;
+  std::vector<double> p(static_cast<std::size_t>(n));
+  for (double& x : p)
+    if (!number(&x)) return false;
+  long feasible = 0, m = 0;
+  if (!number(&e->cost) || !count(&feasible) || feasible > 1 || !number(&e->max_violation) ||
+      !count(&m))
+    return false;
+  e->constraints.assign(static_cast<std::size_t>(m), 0.0);
+  for (double& c : e->constraints)
+    if (!number(&c)) return false;
+  skip();
+  if (*s != '\0') return false;
+  e->feasible = feasible == 1;
+  e->gains.delta1 = p[0];
+  e->gains.delta2 = p[1];
+  e->gains.K = p[2];
+  e->gains.L = p[3];
+  e->gains.Gamma.assign(p.begin() + 4, p.end());
+  e->metrics.clear();
+  return true;
+}
+
+}  // namespace
+
+std::vector<double> PointOf(const Gains& g) {
+  std::vector<double> p{g.delta1, g.delta2, g.K, g.L};
+  p.insert(p.end(), g.Gamma.begin(), g.Gamma.end());
+  return p;
+}
+
+EvaluationJournal EvaluationJournal::Create(const std::string& path, const nlohmann::json& header) {
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (!f) throw InputError(path, 0, "", std::string("cannot create journal: ") + std::strerror(errno));
+  nlohmann::json h = header;
+  h["format"] = kFormat;
+  const std::string line = h.dump() + "\n";
+  if (std::fwrite(line.data(), 1, line.size(), f) != line.size() || std::fflush(f) != 0) {
+    std::fclose(f);
+    throw InputError(path, 0, "", "cannot write journal");
+  }
+  return EvaluationJournal(path, f, std::move(h));
+}
+
+EvaluationJournal EvaluationJournal::Resume(const std::string& path) {
+  const std::string text = ReadInputFile(path, "journal", kMaxJournalBytes);
+  const std::size_t eol = text.find('\n');
+  if (eol == std::string::npos) throw InputError(path, 1, "", "not a dobtc journal (no header)");
+  nlohmann::json header;
+  try {
+    header = nlohmann::json::parse(text.substr(0, eol));
+  } catch (const nlohmann::json::exception&) {
+    throw InputError(path, 1, "", "not a dobtc journal (bad header)");
+  }
+  if (!header.is_object() || header.value("format", "") != kFormat)
+    throw InputError(path, 1, "format", std::string("not a ") + kFormat + " journal");
+  std::vector<Evaluation> records;
+  std::size_t good_end = eol + 1;  // bytes up to the last complete record
+  std::size_t pos = eol + 1;
+  while (pos < text.size()) {
+    const std::size_t end = text.find('\n', pos);
+    if (end == std::string::npos) break;  // a torn last line (killed mid-write)
+    Evaluation e;
+    if (!ParseRecord(text.substr(pos, end - pos).c_str(), &e)) break;
+    records.push_back(std::move(e));
+    pos = end + 1;
+    good_end = pos;
+  }
+  if (good_end < text.size() && ::truncate(path.c_str(), static_cast<off_t>(good_end)) != 0)
+    throw InputError(path, 0, "", std::string("cannot cut the torn last record: ") +
+                                      std::strerror(errno));
+  std::FILE* f = std::fopen(path.c_str(), "ab");
+  if (!f) throw InputError(path, 0, "", std::string("cannot append: ") + std::strerror(errno));
+  EvaluationJournal j(path, f, std::move(header));
+  j.recorded_ = std::move(records);
+  return j;
+}
+
+EvaluationJournal::EvaluationJournal(EvaluationJournal&& o) noexcept
+    : path_(std::move(o.path_)), file_(o.file_), header_(std::move(o.header_)),
+      recorded_(std::move(o.recorded_)) {
+  o.file_ = nullptr;
+}
+
+EvaluationJournal::~EvaluationJournal() {
+  if (file_) std::fclose(file_);
+}
+
+void EvaluationJournal::Append(const Evaluation& e) {
+  const std::vector<double> p = PointOf(e.gains);
+  std::string line = "E " + std::to_string(p.size());
+  for (double x : p) AppendHex(line, x);
+  AppendHex(line, e.cost);
+  line += e.feasible ? " 1" : " 0";
+  AppendHex(line, e.max_violation);
+  line += " " + std::to_string(e.constraints.size());
+  for (double c : e.constraints) AppendHex(line, c);
+  line += "\n";
+  std::lock_guard<std::mutex> lock(mu_);
+  // One fwrite + fflush per record: the kernel has it once this returns, so a SIGKILL of the
+  // process loses nothing already appended. A failed write is not worth stopping the search
+  // for (the run's own output does not depend on it): the journal just ends there.
+  if (file_ && (std::fwrite(line.data(), 1, line.size(), file_) != line.size() ||
+                std::fflush(file_) != 0)) {
+    std::fclose(file_);
+    file_ = nullptr;
+  }
+}
+
+void EvaluationJournal::Sync() {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (file_) {
+    std::fflush(file_);
+    ::fsync(::fileno(file_));
+  }
+}
+
+JournalingEvaluator::JournalingEvaluator(const PointEvaluator& inner, EvaluationJournal& journal)
+    : inner_(inner), journal_(journal) {
+  const std::vector<Evaluation>& rec = journal_.Recorded();
+  for (std::size_t i = 0; i < rec.size(); ++i)
+    index_.emplace(Key(PointOf(rec[i].gains)), i);  // the first record of a point answers it
+}
+
+bool JournalingEvaluator::Lookup(const Gains& gains, Evaluation* out) const {
+  if (index_.empty()) return false;
+  const auto it = index_.find(Key(PointOf(gains)));
+  if (it == index_.end()) return false;
+  const Evaluation& r = journal_.Recorded()[it->second];
+  *out = r;
+  out->gains = gains;
+  std::lock_guard<std::mutex> lock(mu_);
+  ++replayed_;
+  if (it->second == next_in_order_) {
+    ++replayed_in_order_;
+    ++next_in_order_;
+  }
+  return true;
+}
+
+Evaluation JournalingEvaluator::Evaluate(const Gains& gains) const {
+  Evaluation e;
+  if (Lookup(gains, &e)) return e;
+  e = inner_.Evaluate(gains);
+  journal_.Append(e);
+  std::lock_guard<std::mutex> lock(mu_);
+  ++simulated_;
+  return e;
+}
+
+std::vector<Evaluation> JournalingEvaluator::EvaluateMany(const std::vector<Gains>& gains) const {
+  std::vector<Evaluation> out(gains.size());
+  std::vector<Gains> missing;
+  std::vector<std::size_t> where;
+  for (std::size_t i = 0; i < gains.size(); ++i) {
+    if (Lookup(gains[i], &out[i])) continue;
+    missing.push_back(gains[i]);
+    where.push_back(i);
+  }
+  if (missing.empty()) return out;
+  std::vector<Evaluation> fresh = inner_.EvaluateMany(missing);
+  for (std::size_t k = 0; k < fresh.size(); ++k) {
+    journal_.Append(fresh[k]);  // in the order of the request: deterministic
+    out[where[k]] = std::move(fresh[k]);
+  }
+  std::lock_guard<std::mutex> lock(mu_);
+  simulated_ += static_cast<long>(missing.size());
+  return out;
+}
+
+long JournalingEvaluator::Replayed() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return replayed_;
+}
+long JournalingEvaluator::ReplayedInOrder() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return replayed_in_order_;
+}
+long JournalingEvaluator::Simulated() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return simulated_;
+}
+
+}  // namespace dobtc

@@ -1,0 +1,171 @@
+// The evaluation journal behind `tune --resume` (issue 11, "no work lost"): records round-trip
+// exactly, a torn last line is cut off, and a search resumed from the first M records replays
+// them without evaluating and then continues exactly as the uninterrupted search did.
+
+#include "dobtc/evaluation_journal.hpp"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "dobtc/errors.hpp"
+#include "dobtc/search_space.hpp"
+#include "dobtc/tuner.hpp"
+#include "internal/tune_context.hpp"
+#include "support/closed_loop_fixtures.hpp"
+
+namespace dobtc {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::MakeGains;
+
+/// min (delta1 - 3)^2 + (L - 2)^2 + K / 100  s.t.  delta1 + L <= 4; counts its calls.
+class CountingBowl : public PointEvaluator {
+ public:
+  explicit CountingBowl(const Gains& baseline) { baseline_ = Evaluate(baseline); calls_ = 0; }
+  Evaluation Evaluate(const Gains& g) const override {
+    ++calls_;
+    Evaluation e;
+    e.gains = g;
+    e.cost = (g.delta1 - 3) * (g.delta1 - 3) + (g.L - 2) * (g.L - 2) + g.K / 100;
+    e.constraints = {g.delta1 + g.L - 4, -g.K};
+    e.feasible = e.constraints[0] <= 0;
+    e.max_violation = std::max(0.0, e.constraints[0]);
+    return e;
+  }
+  const std::vector<std::string>& ConstraintNames() const override { return names_; }
+  const Evaluation& Baseline() const override { return baseline_; }
+  long Calls() const { return calls_.load(); }
+
+ private:
+  std::vector<std::string> names_{"sum", "K"};
+  Evaluation baseline_;
+  mutable std::atomic<long> calls_{0};
+};
+
+class Journal : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::path(::testing::TempDir()) / ("dobtc-journal-" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string P(const std::string& n) const { return (dir_ / n).string(); }
+  static std::string Read(const std::string& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  }
+  fs::path dir_;
+};
+
+TEST_F(Journal, RecordsRoundTripBitForBit) {
+  Evaluation e;
+  e.gains = MakeGains(0.1, -0.0, 4.9406564584124654e-324, 1e308, {1.0 / 3.0, 2.5e-300});
+  e.cost = std::numeric_limits<double>::infinity();
+  e.feasible = true;
+  e.max_violation = 0.30000000000000004;
+  e.constraints = {-std::numeric_limits<double>::infinity(), std::nan(""), -1e-310};
+  {
+    EvaluationJournal j = EvaluationJournal::Create(P("j.txt"), {{"problem", "p"}});
+    j.Append(e);
+  }
+  const EvaluationJournal r = EvaluationJournal::Resume(P("j.txt"));
+  EXPECT_EQ(r.Header()["problem"], "p");
+  ASSERT_EQ(r.Recorded().size(), 1u);
+  const Evaluation& g = r.Recorded()[0];
+  EXPECT_EQ(PointOf(g.gains), PointOf(e.gains));
+  EXPECT_TRUE(std::signbit(g.gains.delta2));  // -0.0 kept
+  EXPECT_EQ(g.cost, e.cost);
+  EXPECT_EQ(g.feasible, e.feasible);
+  EXPECT_EQ(g.max_violation, e.max_violation);
+  ASSERT_EQ(g.constraints.size(), 3u);
+  EXPECT_EQ(g.constraints[0], e.constraints[0]);
+  EXPECT_TRUE(std::isnan(g.constraints[1]));
+  EXPECT_EQ(g.constraints[2], e.constraints[2]);
+}
+
+TEST_F(Journal, ATornLastLineIsCutOffAndAppendingContinuesAfterTheLastRecord) {
+  CountingBowl bowl(MakeGains(1, 0.1, 10, 1, {100}));
+  {
+    EvaluationJournal j = EvaluationJournal::Create(P("j.txt"), nlohmann::json::object());
+    JournalingEvaluator w(bowl, j);
+    w.Evaluate(MakeGains(1, 0.1, 10, 1, {100}));
+    w.Evaluate(MakeGains(2, 0.1, 10, 1, {100}));
+  }
+  const std::string whole = Read(P("j.txt"));
+  std::ofstream(P("j.txt"), std::ios::app) << "E 5 0x1p+0 0x1.9";  // killed mid-record
+  {
+    EvaluationJournal j = EvaluationJournal::Resume(P("j.txt"));
+    EXPECT_EQ(j.Recorded().size(), 2u);
+    EXPECT_EQ(Read(P("j.txt")), whole);  // cut back to the last complete record
+    JournalingEvaluator w(bowl, j);
+    w.Evaluate(MakeGains(3, 0.1, 10, 1, {100}));
+  }
+  EXPECT_EQ(EvaluationJournal::Resume(P("j.txt")).Recorded().size(), 3u);
+  std::ofstream(P("bad.txt")) << "not a journal\n";
+  EXPECT_THROW(EvaluationJournal::Resume(P("bad.txt")), InputError);
+}
+
+/// Runs ISRES on the bowl for `evals` evaluations through a journaling evaluator.
+std::vector<Evaluation> Search(const PointEvaluator& ev, long evals) {
+  SearchSpace box;
+  box.delta1 = Box{0.0, 5.0};
+  box.K = Box{1.0, 100.0};
+  box.L = Box{0.0, 5.0};
+  const Gains base = MakeGains(1, 0.1, 10, 1, {100});
+  const SearchSpace01 space(box, base);
+  TuneOptions opt;
+  opt.budget = evals;
+  internal::TuneContext ctx(ev, space, opt);
+  internal::Trace trace("isres");
+  internal::RunNloptStage(ctx, Algorithm::kIsres, space.ToUnit(base), evals, 7, trace);
+  return trace.points;
+}
+
+TEST_F(Journal, AResumedSearchReplaysTheFirstMEvaluationsAndEndsWhereTheFullOneDid) {
+  CountingBowl bowl(MakeGains(1, 0.1, 10, 1, {100}));
+  std::vector<Evaluation> full;
+  {
+    EvaluationJournal j = EvaluationJournal::Create(P("full.txt"), nlohmann::json::object());
+    JournalingEvaluator w(bowl, j);
+    full = Search(w, 300);
+  }
+  const long n = static_cast<long>(full.size());
+  ASSERT_GT(n, 200);
+  // A copy of the journal cut after M records, as a kill would leave it.
+  const std::string text = Read(P("full.txt"));
+  for (const long M : {1L, 57L, n - 1}) {
+    std::size_t pos = text.find('\n') + 1;
+    for (long i = 0; i < M; ++i) pos = text.find('\n', pos) + 1;
+    std::ofstream(P("cut.txt"), std::ios::binary) << text.substr(0, pos);
+    EvaluationJournal j = EvaluationJournal::Resume(P("cut.txt"));
+    ASSERT_EQ(static_cast<long>(j.Recorded().size()), M);
+    const long calls_before = bowl.Calls();
+    JournalingEvaluator w(bowl, j);
+    const std::vector<Evaluation> resumed = Search(w, 300);
+    ASSERT_EQ(resumed.size(), full.size()) << "M = " << M;
+    for (std::size_t i = 0; i < full.size(); ++i) {
+      EXPECT_EQ(PointOf(resumed[i].gains), PointOf(full[i].gains)) << "M = " << M << " i " << i;
+      EXPECT_EQ(resumed[i].cost, full[i].cost) << "M = " << M << " i " << i;
+    }
+    EXPECT_EQ(w.Replayed(), M);
+    EXPECT_EQ(w.ReplayedInOrder(), M);  // a serial search asks in the recorded order
+    EXPECT_EQ(w.Simulated(), n - M);
+    EXPECT_EQ(bowl.Calls() - calls_before, n - M);  // the replayed ones cost nothing
+    EXPECT_EQ(Read(P("cut.txt")), text);            // and the journal is whole again
+  }
+}
+
+}  // namespace
+}  // namespace dobtc
