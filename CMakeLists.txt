@@ -19,6 +19,10 @@ endif()
 option(DOBTC_WERROR "Treat warnings as errors (default: on when CI is set)" ${_dobtc_werror_default})
 option(DOBTC_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(DOBTC_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+option(DOBTC_BUILD_FUZZERS "Build the libFuzzer targets (clang; the fuzz preset)" OFF)
+# The fuzz build compiles toml++ into the parser (header-only) so that libFuzzer's coverage
+# sees the TOML parser too, not only our reading of its tree.
+option(DOBTC_TOML_HEADER_ONLY "Use toml++ header-only instead of its shared library" ${DOBTC_BUILD_FUZZERS})
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(NLopt 2.7 REQUIRED CONFIG
@@ -77,7 +81,14 @@ target_include_directories(dobtc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(dobtc
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX dobtc_numerics
-  PRIVATE tomlplusplus::tomlplusplus NLopt::nlopt_cxx Ceres::ceres dobtc_warnings)
+  PRIVATE NLopt::nlopt_cxx Ceres::ceres dobtc_warnings)
+if(DOBTC_TOML_HEADER_ONLY)
+  target_include_directories(dobtc PRIVATE
+    $<TARGET_PROPERTY:tomlplusplus::tomlplusplus,INTERFACE_INCLUDE_DIRECTORIES>)
+  target_compile_definitions(dobtc PRIVATE TOML_HEADER_ONLY=1)
+else()
+  target_link_libraries(dobtc PRIVATE tomlplusplus::tomlplusplus)
+endif()
 
 add_executable(dobtc_cli
   src/cli/main.cpp
@@ -94,6 +105,9 @@ target_link_libraries(dobtc_cli PRIVATE dobtc CLI11::CLI11 dobtc_warnings)
 if(DOBTC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(DOBTC_BUILD_TESTS OR DOBTC_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
 endif()
 if(DOBTC_BUILD_BENCHMARKS)
   add_subdirectory(bench)

@@ -290,7 +290,7 @@ TuneSummary Tune(const Problem& problem, const TuneOptions& options) {
   out.wall_time = ctx.Elapsed();
   out.interrupted = ctx.Interrupted();
   if (options.stop && options.stop->load())
-    out.termination = "interrupted (Ctrl-C): best point so far";
+    out.termination = "interrupted (stop requested): best point so far";
   else if (out.interrupted)
     out.termination = "time limit reached: best point so far";
   else

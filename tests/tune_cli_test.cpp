@@ -74,6 +74,7 @@ TEST_F(TuneCliRun, SigintSigtermAndSighupStopCleanlyWithTheBestPointSoFar) {
     ASSERT_EQ(r.status, 0) << sig << ": " << r.output;
     const nlohmann::json s = nlohmann::json::parse(Read(out + "/summary.json"));
     EXPECT_TRUE(s["interrupted"].get<bool>()) << sig;
+    EXPECT_EQ(s["signal"].get<std::string>().rfind("SIG" + sig, 0), 0u) << s["signal"];
     EXPECT_TRUE(s["found_feasible"].get<bool>()) << sig;
     EXPECT_LT(s["evaluations"].get<long>(), 100000) << sig;
     EXPECT_EQ(Names(out), (std::set<std::string>{"gains.json", "summary.json", "history.csv",
@@ -88,8 +89,8 @@ TEST_F(TuneCliRun, SigkillThenResumeEndsWithTheUninterruptedGains) {
   auto r = testing::RunCli("tune " + problem + " --quiet --out " + P("ref"));
   ASSERT_EQ(r.status, 0) << r.output;
   const std::string reference = Read(P("ref/gains.json"));
-  // Kills at a few journal lengths (evaluation counts, not times): early in ISRES, in the
-  // COBYLA starts, and a kill of a resumed run. The full 100-kill run is tools/kill_resume.sh.
+  // Kills at a few journal lengths (evaluation counts, not times): early and late in ISRES and
+  // in the COBYLA starts. The 100 random-time kills are tests/scripts/kill_resume.sh.
   for (const int at : {5, 60, 150}) {
     const std::string out = P("kill-" + std::to_string(at));
     r = testing::RunShellIn(

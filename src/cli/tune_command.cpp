@@ -285,8 +285,15 @@ int RunTune(const TuneArgs& a) {
   j["evaluated_points"] = s.history.size();  // rows of history.csv
   j["wall_time_s"] = s.wall_time;
   j["interrupted"] = s.interrupted;
-  j["termination"] = s.termination;
-  if (g_signal.load() != 0) j["signal"] = ::strsignal(g_signal.load());
+  const int sig = g_signal.load();
+  const std::string signal_name = sig == SIGINT ? "SIGINT (Ctrl-C)"
+                                  : sig == SIGTERM ? "SIGTERM"
+                                  : sig == SIGHUP  ? "SIGHUP"
+                                                   : "";
+  const std::string termination =
+      signal_name.empty() ? s.termination : "interrupted by " + signal_name + ": best point so far";
+  j["termination"] = termination;
+  if (!signal_name.empty()) j["signal"] = signal_name;
   j["resumed"] = resume;
   j["replayed_evaluations"] = s.replayed;  // answered from the journal (--resume)
   j["found_feasible"] = s.found_feasible;
@@ -307,7 +314,7 @@ int RunTune(const TuneArgs& a) {
   for (int sig : kStopSignals) std::signal(sig, SIG_DFL);
 
   std::printf("%s: %s, %ld evaluations in %.1f s (%s)\n", problem.name.c_str(),
-              s.algorithm.c_str(), s.evaluations, s.wall_time, s.termination.c_str());
+              s.algorithm.c_str(), s.evaluations, s.wall_time, termination.c_str());
   if (resume)
     std::printf("  resumed: %ld evaluations replayed from the journal, %ld simulated\n",
                 s.replayed, s.simulated);
