@@ -5,6 +5,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -157,6 +158,34 @@ TEST_F(TuneCliRun, TheDefaultOutputDirectoryIsASanitisedName) {
   EXPECT_EQ(r.status == 0 || r.status == 1, true) << r.output;
   EXPECT_TRUE(fs::is_directory(P("runs/_.._.._escape"))) << r.output;
   EXPECT_FALSE(fs::exists(dir_.parent_path().parent_path() / "escape"));
+}
+
+
+TEST(CliArguments, EmptyPathsAndOutOfRangeNumbersAreExitTwoWithOneLine) {
+  const std::string p = "tests/support/passing-check.toml";
+  for (const std::string& args :
+       {"simulate " + p + " --json ''", "simulate " + p + " --trajectory ''",
+        "check " + p + " --markdown ''", "tune " + p + " --out ''", "simulate " + p + " --gains ''",
+        "tune " + p + " --budget 1e20", "tune " + p + " --budget 1000000001",
+        "tune " + p + " --seed -1", "tune " + p + " --seed 18446744073709551616",
+        "tune " + p + " --time-limit nan", "tune " + p + " --time-limit inf",
+        "simulate " + p + " --trajectory /nonexistent/t.csv --scenario 5"}) {
+    const auto r = testing::RunCli(args);
+    EXPECT_EQ(r.status, 2) << args << ": " << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << args << ": " << r.output;
+  }
+}
+
+TEST_F(TuneCliRun, TheTrajectoryIsCappedBeforeItIsAllocated) {
+  // T = 1e4 s at h = 1e-4: 1e8 samples; stride 1 would be 1e8 rows (~6 GB in memory).
+  std::string text = Read(std::string(DOBTC_SOURCE_DIR) + "/tests/support/passing-check.toml");
+  text.replace(text.find("T = 2.0"), 7, "T = 10000.0");
+  std::ofstream(P("long.toml")) << text;
+  const auto r = testing::RunCli("simulate " + P("long.toml") + " --trajectory " + P("t.csv"));
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("--stride: the trajectory would have 100000001 rows"), std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(P("t.csv")));
 }
 
 }  // namespace
