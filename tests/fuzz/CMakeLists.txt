@@ -15,6 +15,11 @@ if(DOBTC_BUILD_FUZZERS)
   target_include_directories(dobtc_fuzz_core PUBLIC ${PROJECT_SOURCE_DIR}/include
     PRIVATE ${src} $<TARGET_PROPERTY:tomlplusplus::tomlplusplus,INTERFACE_INCLUDE_DIRECTORIES>)
   target_compile_definitions(dobtc_fuzz_core PRIVATE TOML_HEADER_ONLY=1)
+  # toml++ 3.3.0's parse_key() asserts (TOML_ASSERT_ASSUME) on "[" followed by a newline, which
+  # its own error path then reports properly; Debian's library (GCC, NDEBUG, TOML_ASSUME a
+  # no-op) ships that behaviour, so the fuzz build fuzzes it with toml++'s asserts off.
+  set_source_files_properties(${src}/problem.cpp PROPERTIES
+    COMPILE_DEFINITIONS "TOML_ASSERT(expr)=static_assert(true)")
   target_link_libraries(dobtc_fuzz_core
     PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX dobtc_numerics
     PRIVATE dobtc_warnings)
