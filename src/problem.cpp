@@ -640,7 +640,81 @@ LoopSetup Problem::Setup() const {
   return setup;
 }
 
+namespace {
+
+/// TOML allows non-ASCII text only inside strings and comments (bare keys are ASCII). Anything
+/// else is invalid TOML anyway, and toml++ 3.3.0 must not see it: its whitespace test
+/// (is_non_ascii_horizontal_whitespace) reaches __builtin_unreachable() for e.g. U+00A1 there,
+/// undefined behaviour in the release library (found by the problem fuzzer). So such a byte is
+/// an InputError naming its line, before toml++ parses anything. A UTF-8 BOM at the start is
+/// fine.
+void RejectNonAsciiOutsideStrings(const std::string& t, const std::string& source) {
+  enum class In { kCode, kComment, kBasic, kLiteral, kMlBasic, kMlLiteral } in = In::kCode;
+  int line = 1;
+  std::size_t i = t.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0;
+  for (; i < t.size(); ++i) {
+    const char c = t[i];
+    if (c == '\n') {
+      ++line;
+      // Comments end here; so do basic and literal strings at the latest (a newline in them is
+      // a TOML error that toml++ reports).
+      if (in == In::kComment || in == In::kBasic || in == In::kLiteral) in = In::kCode;
+      continue;
+    }
+    switch (in) {
+      case In::kCode:
+        if (static_cast<unsigned char>(c) >= 0x80)
+          throw InputError(source, line, "",
+                           "invalid TOML: a non-ASCII character outside a string or comment");
+        if (c == '#') in = In::kComment;
+        if (c == '"') {
+          if (t.compare(i, 3, "\"\"\"") == 0) {
+            in = In::kMlBasic;
+            i += 2;
+          } else {
+            in = In::kBasic;
+          }
+        }
+        if (c == '\'') {
+          if (t.compare(i, 3, "\'\'\'") == 0) {
+            in = In::kMlLiteral;
+            i += 2;
+          } else {
+            in = In::kLiteral;
+          }
+        }
+        break;
+      case In::kComment: break;
+      case In::kBasic:
+        if (c == '\\') ++i;  // an escape: the next character is not the end
+        else if (c == '"') in = In::kCode;
+        break;
+      case In::kLiteral:
+        if (c == '\'') in = In::kCode;
+        break;
+      case In::kMlBasic:
+        if (c == '\\') {
+          ++i;
+          if (i < t.size() && t[i] == '\n') ++line;
+        } else if (t.compare(i, 3, "\"\"\"") == 0) {
+          in = In::kCode;
+          i += 2;
+        }
+        break;
+      case In::kMlLiteral:
+        if (t.compare(i, 3, "\'\'\'") == 0) {
+          in = In::kCode;
+          i += 2;
+        }
+        break;
+    }
+  }
+}
+
+}  // namespace
+
 Problem ParseProblem(const std::string& toml_text, const std::string& source) {
+  RejectNonAsciiOutsideStrings(toml_text, source);
   toml::table root;
   try {
     root = toml::parse(toml_text, source);

@@ -391,6 +391,19 @@ TEST(ProblemErrors, ControlCharactersInKeysAndStringsAreEscaped) {
   EXPECT_EQ(s.find('\n'), std::string::npos) << s;
 }
 
+TEST(ProblemErrors, NonAsciiOutsideStringsAndCommentsIsRejectedBeforeTomlParsesIt) {
+  // toml++ 3.3.0 reaches __builtin_unreachable() on e.g. U+00A1 where it expects whitespace
+  // (found by the problem fuzzer): such text is invalid TOML, refused by line first.
+  ExpectInputError("[simulation]\nh = 1e-4 \xC2\xA1\n" + std::string(kMinimal), 2, "",
+                   "non-ASCII character outside a string or comment");
+  ExpectInputError("[simulation]\nT = [\"a\", \xC2\xA0 1]\n" + std::string(kMinimal), 2, "",
+                   "non-ASCII");
+  // In comments and strings it is fine, and a UTF-8 BOM at the start too.
+  const Problem p = ParseProblem("\xEF\xBB\xBF# caf\xC3\xA9\nname = \"r\xC3\xB4le \\\" \xC2\xA1\"\n"
+                                 "# \xC2\xA1 ''' \"\n" + std::string(kMinimal), kSource);
+  EXPECT_EQ(p.name, "r\xC3\xB4le \" \xC2\xA1");
+}
+
 TEST(ProblemErrors, ScenarioRangeLoAboveHi) {
   ExpectInputError(R"([[scenario]]
 family = "constant"
