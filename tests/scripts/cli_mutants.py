@@ -119,6 +119,9 @@ def run_one(args, dobtc, work, i, seeds, seed, timeout):
         err = p.stderr.decode("utf-8", "replace")
     except subprocess.TimeoutExpired:
         status, err = "timeout", ""
+    except OSError as e:  # the harness, not the tool (e.g. the executable being relinked)
+        shutil.rmtree(d, ignore_errors=True)
+        return "harness error", True, None
     ok = status in (0, 1) or (status == 2 and err.count("\n") == 1 and err.startswith("dobtc: "))
     kind = status if status != 2 or ok else "2 but not one line"
     keep = None
@@ -143,15 +146,27 @@ def main():
     work = tempfile.mkdtemp(prefix="dobtc-mutants-")
     counts = collections.Counter()
     failures = []
-    with concurrent.futures.ThreadPoolExecutor(a.jobs) as ex:
-        futs = [ex.submit(run_one, a, os.path.abspath(a.dobtc), work, i, seeds, a.seed, a.timeout)
-                for i in range(a.count)]
+    done = 0
+    ex = concurrent.futures.ThreadPoolExecutor(a.jobs)
+    futs = [ex.submit(run_one, a, os.path.abspath(a.dobtc), work, i, seeds, a.seed, a.timeout)
+            for i in range(a.count)]
+    try:
         for f in concurrent.futures.as_completed(futs):
             kind, ok, keep = f.result()
             counts[kind] += 1
+            done += 1
             if keep:
                 failures.append(keep)
+            if done % 500 == 0:
+                print("progress: %d done, %d failures, %s" % (done, len(failures), dict(counts)),
+                      flush=True)
+    except KeyboardInterrupt:  # Ctrl-C / SIGINT: report what ran
+        print("interrupted after %d mutants" % done)
+        for f in futs:
+            f.cancel()
+    ex.shutdown(wait=True, cancel_futures=True)
     shutil.rmtree(work, ignore_errors=True)
+    a.count = done
     print("%d mutants (seed %d, timeout %g s, 4 GB cap):" % (a.count, a.seed, a.timeout))
     for k, n in sorted(counts.items(), key=lambda kv: str(kv[0])):
         print("  exit %-20s %6d" % (k, n))
