@@ -19,6 +19,10 @@ endif()
 option(DOBTC_WERROR "Treat warnings as errors (default: on when CI is set)" ${_dobtc_werror_default})
 option(DOBTC_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(DOBTC_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+option(DOBTC_BUILD_FUZZERS "Build the libFuzzer targets (clang; the fuzz preset)" OFF)
+# The fuzz build compiles toml++ into the parser (header-only) so that libFuzzer's coverage
+# sees the TOML parser too, not only our reading of its tree.
+option(DOBTC_TOML_HEADER_ONLY "Use toml++ header-only instead of its shared library" ${DOBTC_BUILD_FUZZERS})
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(NLopt 2.7 REQUIRED CONFIG
@@ -31,7 +35,10 @@ find_package(nlohmann_json 3.11 REQUIRED CONFIG)
 
 # Warnings live on an interface target; -Werror only when asked (CI).
 add_library(dobtc_warnings INTERFACE)
+# clang (tsan, fuzz presets): metrics.hpp's divergence bookkeeping uses '&' on booleans on
+# purpose (branch-free over the lanes, so that it vectorises).
 target_compile_options(dobtc_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-psabi
+  $<$<CXX_COMPILER_ID:Clang>:-Wno-bitwise-instead-of-logical>
   $<$<BOOL:${DOBTC_WERROR}>:-Werror>)
 
 # Numerics: no multiply-add contraction, so that the scalar path, the batch path and every
@@ -44,7 +51,7 @@ target_compile_options(dobtc_numerics INTERFACE -ffp-contract=off
 # (one include root per layer, include/<layer>/dobtc/), so a file that includes a higher layer's
 # header does not compile (tests/layering checks it).
 #   core    model, disturbances, quadratures, observer, controller, loop, batch, metrics, criteria
-#   io      problem files, JSON forms, atomic files                             (uses core)
+#   io      problem files, JSON forms, input and output files                  (uses core)
 #   tune    objective, search space, NLopt/Ceres stages                         (uses io, core)
 #   report  bench sections, gnuplot, machine facts, the check report            (uses tune, io, core)
 #   cli     the dobtc executable: flags, help texts, exit statuses              (uses all)
@@ -69,6 +76,8 @@ target_link_libraries(dobtc_core
 
 add_library(dobtc_io
   src/io/atomic_file.cpp
+  src/io/input_file.cpp
+  src/io/output_set.cpp
   src/io/json_io.cpp
   src/io/problem.cpp
   src/io/problem_reader.cpp
@@ -80,12 +89,27 @@ add_library(dobtc_io
 target_include_directories(dobtc_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include/io)
 target_link_libraries(dobtc_io
   PUBLIC dobtc_core nlohmann_json::nlohmann_json
-  PRIVATE tomlplusplus::tomlplusplus dobtc_warnings)
+  PRIVATE dobtc_warnings)
+if(DOBTC_TOML_HEADER_ONLY)
+  target_include_directories(dobtc_io PRIVATE
+    $<TARGET_PROPERTY:tomlplusplus::tomlplusplus,INTERFACE_INCLUDE_DIRECTORIES>)
+  target_compile_definitions(dobtc_io PRIVATE TOML_HEADER_ONLY=1)
+  if(DOBTC_BUILD_FUZZERS)
+    # toml++ 3.3.0's parse_key() asserts (TOML_ASSERT_ASSUME) on "[" followed by a newline,
+    # which its own error path then reports properly; Debian's library (GCC, NDEBUG,
+    # TOML_ASSUME a no-op) ships that behaviour, so the fuzz build fuzzes it with toml++'s
+    # asserts off (in every file of the layer that includes toml++: one definition).
+    target_compile_definitions(dobtc_io PRIVATE "TOML_ASSERT(expr)=static_assert(true)")
+  endif()
+else()
+  target_link_libraries(dobtc_io PRIVATE tomlplusplus::tomlplusplus)
+endif()
 
 add_library(dobtc_tune
   src/tune/search_space.cpp
   src/tune/objective.cpp
   src/tune/tuner.cpp
+  src/tune/evaluation_journal.cpp
   src/tune/pareto.cpp
   src/tune/vehicle_objective.cpp
   src/tune/nlopt_driver.cpp
@@ -133,6 +157,7 @@ add_executable(dobtc_cli
   src/cli/vehicle_tune_command.cpp
   src/cli/check_command.cpp
   src/cli/tune_command.cpp
+  src/cli/search_run.cpp
   src/cli/pareto_command.cpp
   src/cli/bench_command.cpp
 )
@@ -142,6 +167,9 @@ target_link_libraries(dobtc_cli PRIVATE dobtc_report CLI11::CLI11 dobtc_warnings
 if(DOBTC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(DOBTC_BUILD_TESTS OR DOBTC_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
 endif()
 if(DOBTC_BUILD_BENCHMARKS)
   add_subdirectory(bench)

@@ -12,6 +12,7 @@
 #include "commands.hpp"
 #include "tables.hpp"
 #include "vehicle_commands.hpp"
+#include "dobtc/atomic_file.hpp"
 #include "dobtc/json_io.hpp"
 #include "dobtc/batch.hpp"
 #include "dobtc/errors.hpp"
@@ -21,6 +22,7 @@
 
 namespace dobtc::cli {
 namespace {
+
 
 struct SimulateArgs {
   std::string problem, gains, json, trajectory;
@@ -41,6 +43,31 @@ std::string TrajectoryCsv(const std::vector<TrajectoryPoint>& traj) {
   return out;
 }
 
+}  // namespace
+
+void CheckSimulateOutputs(const std::string& json, const std::string& trajectory, long steps,
+                          long stride) {
+  // --trajectory rows above this are taken for a mistake: 2e6 rows are ~130 MB in memory and
+  // ~300 MB of CSV (20 times the default problem's 1e5 samples).
+  constexpr long kMaxTrajectoryRows = 2'000'000;
+  if (!json.empty()) CheckOutputPath(json, "--json");
+  if (!trajectory.empty()) {
+    CheckOutputPath(trajectory, "--trajectory");
+    const long rows = steps / stride + 1;
+    if (rows > kMaxTrajectoryRows)
+      throw InputError("--stride", 0, "",
+                       "the trajectory would have " + std::to_string(rows) + " rows (N = " +
+                           std::to_string(steps) + " samples, stride " + std::to_string(stride) +
+                           "), more than the " + std::to_string(kMaxTrajectoryRows) +
+                           " allowed: use --stride " +
+                           std::to_string(steps / kMaxTrajectoryRows + 1) + " or more");
+  }
+  if (json == "-" && trajectory == "-")
+    throw InputError("--json/--trajectory", 0, "", "only one of them can be - (stdout)");
+}
+
+namespace {
+
 int RunSimulate(const SimulateArgs& a) {
   AnyProblem any = LoadAnyProblem(a.problem);
   if (const auto* vehicle = std::get_if<VehicleProblem>(&any))
@@ -54,6 +81,7 @@ int RunSimulate(const SimulateArgs& a) {
   if (a.scenario < 0 || a.scenario >= static_cast<int>(problem.scenarios.size()))
     throw InputError("--scenario", 0, "", "must be in 0.." +
                                               std::to_string(problem.scenarios.size() - 1));
+  CheckSimulateOutputs(a.json, a.trajectory, setup.sim.Steps(), a.stride);
   const std::vector<Metrics> metrics =
       SimulateBatch(setup, {gains}, problem.scenarios, BatchOptions{a.threads, false});
 
@@ -102,11 +130,14 @@ Command AddSimulateCommand(CLI::App& app) {
       "omega_peak; with [uncertainty], a summary over the plant draws.");
   sub->add_option("problem", a->problem, "problem file (TOML, SPEC 8)")->required();
   sub->add_option("--gains", a->gains, "gains JSON {delta1, delta2, K, L, Gamma} overriding [gains] (vehicle:\n"
-                  "{\"roll\": {...}, \"pitch\": ..., \"yaw\": ..., \"altitude\": ...})");
-  sub->add_option("--json", a->json, "write the metrics as JSON to this file, or - for stdout");
+                  "{\"roll\": {...}, \"pitch\": ..., \"yaw\": ..., \"altitude\": ...})")
+      ->check(NonEmptyPath);
+  sub->add_option("--json", a->json, "write the metrics as JSON to this file, or - for stdout")
+      ->check(NonEmptyPath);
   sub->add_option("--trajectory", a->trajectory,
                   "write one scenario's trajectory as CSV (t,r,xa,xb,U,d,dhat,zeta; vehicle: every\n"
-                  "state, the four commands, the rotor speeds, each channel's r, d, dhat)");
+                  "state, the four commands, the rotor speeds, each channel's r, d, dhat)")
+      ->check(NonEmptyPath);
   sub->add_option("--scenario", a->scenario, "scenario index for --trajectory")
       ->capture_default_str();
   sub->add_option("--plant", a->plant,

@@ -1,22 +1,32 @@
 // dobtc tune PROBLEM [--algorithm NAME] [--budget EVALS] [--time-limit S] [--seed S]
-//                    [--threads N] [--out DIR]   (SPEC 9)
+//                    [--threads N] [--out DIR] [--gains-from DIR...]   (SPEC 9, SPEC 10)
+// dobtc tune --resume DIR
+//
+// The flow, for channel and vehicle problems alike: check every input and the output
+// directory, open the output set's staging directory with its journal, search (the kind's
+// TuneJob), commit DIR/{gains.json, summary.json, history.csv, journal.txt} as one set.
 
 #include <CLI/CLI.hpp>
-#include <unistd.h>
 
-#include <atomic>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
-#include <iostream>
+#include <cstdlib>
+#include <filesystem>
+#include <limits>
+#include <map>
 #include <memory>
+#include <optional>
+#include <variant>
 
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
-#include "vehicle_commands.hpp"
+#include "search_run.hpp"
 #include "dobtc/errors.hpp"
+#include "dobtc/evaluation_journal.hpp"
+#include "dobtc/format.hpp"
 #include "dobtc/json_io.hpp"
+#include "dobtc/output_set.hpp"
 #include "dobtc/problem.hpp"
 #include "dobtc/stability.hpp"
 #include "dobtc/tuner.hpp"
@@ -25,141 +35,289 @@
 namespace dobtc::cli {
 namespace {
 
-std::atomic<bool> g_stop{false};
-
-extern "C" void OnInterrupt(int) {
-  g_stop.store(true);
-  std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C ends the process at once
-}
+/// Largest --budget: a billion evaluations is decades of simulation; more is a typo.
+constexpr long kMaxBudget = 1'000'000'000;
 
 struct TuneArgs {
-  std::string problem, algorithm = "pipeline", out;
+  std::string problem, algorithm = "pipeline", out, resume;
   std::vector<std::string> gains_from;
-  long budget = 3000;
+  std::string budget = "3000", seed = "1";
   double time_limit = 0;
-  std::uint64_t seed = 1;
   int threads = 2;
   bool quiet = false;
 };
 
-nlohmann::ordered_json PointJson(const Problem& p, const Evaluation& e, int threads) {
-  nlohmann::ordered_json j;
-  j["gains"] = GainsToOrderedJson(e.design.front());
-  j["cost"] = JsonNumber(e.cost);
-  j["feasible"] = e.feasible;
-  j["max_violation"] = e.max_violation;
-  const StabilityReport r = CheckStability(p.Setup(), p.scenarios, e.design.front(), threads);
-  j["criteria"] = CriteriaToJson(r.criteria);
-  j["scenarios"] = nlohmann::ordered_json::array();
-  for (std::size_t s = 0; s < e.metrics.size(); ++s)
-    j["scenarios"].push_back({{"family", std::string(ToString(p.scenarios[s].family))},
-                              {"parameters", DisturbanceToJson(p.scenarios[s])},
-                              {"metrics", MetricsToJson(e.metrics[s])}});
-  return j;
-}
+// --- the channel kind ---------------------------------------------------------------------------
 
-std::string HistoryCsv(const TuneSummary& s) {
-  std::string out = "evaluation,elapsed_s,stage,cost,feasible,max_violation,best_feasible_cost,"
-                    "delta1,delta2,K,L,Gamma\n";
-  char buf[640];
-  for (const HistoryRow& r : s.history) {
-    const Gains& gains = r.design.front();  // a channel problem: one channel
+class ChannelTuneJob : public TuneJob {
+ public:
+  ChannelTuneJob(Problem problem, const TuneOptions& options)
+      : problem_(std::move(problem)), threads_(options.threads) {
+    CheckTuneInputs(problem_, options);
+  }
+  std::string Name() const override { return problem_.name; }
+  TuneSummary Run(const TuneOptions& options) const override { return Tune(problem_, options); }
+
+  std::string HistoryHeader() const override {
+    return "evaluation,elapsed_s,stage,cost,feasible,max_violation,best_feasible_cost,"
+           "delta1,delta2,K,L,Gamma\n";
+  }
+  std::string HistoryLine(const HistoryRow& r) const override {
+    const Gains& g = r.design.front();  // a channel problem: one channel
     std::string gamma;
-    for (double g : gains.Gamma) {
+    for (double x : g.Gamma) {
       char b[32];
-      std::snprintf(b, sizeof b, "%s%.10g", gamma.empty() ? "" : " ", g);
+      std::snprintf(b, sizeof b, "%s%.10g", gamma.empty() ? "" : " ", x);
       gamma += b;
     }
+    char buf[640];
     std::snprintf(buf, sizeof buf, "%ld,%.3f,%s,%.10g,%d,%.6g,%.10g,%.10g,%.10g,%.10g,%.10g,%s\n",
                   r.evaluation, r.elapsed, r.stage.c_str(), r.cost, r.feasible ? 1 : 0,
-                  r.max_violation, r.best_feasible, gains.delta1, gains.delta2, gains.K, gains.L,
-                  gamma.c_str());
-    out += buf;
+                  r.max_violation, r.best_feasible, g.delta1, g.delta2, g.K, g.L, gamma.c_str());
+    return buf;
   }
-  return out;
+
+  void Describe(const TuneSummary& s, nlohmann::ordered_json& j) const override {
+    j["channel"] = std::string(ToString(problem_.channel));  // for tune --gains-from (vehicles)
+    j["constraints"] = std::string(ToString(problem_.search.constraints));
+    j["baseline"] = PointJson(s.baseline);
+    j["tuned"] = PointJson(s.best);
+  }
+  std::string GainsJson(const Design& d) const override {
+    return GainsToOrderedJson(d.front()).dump(2) + "\n";
+  }
+  std::string Headline(const TuneSummary& s) const override {
+    char buf[512];
+    std::snprintf(buf, sizeof buf, "%s: %s, %ld evaluations in %.1f s", problem_.name.c_str(),
+                  s.algorithm.c_str(), s.evaluations, s.wall_time);
+    return buf;
+  }
+  std::string TunedLines(const TuneSummary& s) const override {
+    const Gains& best = s.best.design.front();
+    char buf[512];
+    std::snprintf(buf, sizeof buf,
+                  "  tuned cost    %.6g (ratio %.4f)  delta1 %.6g delta2 %.6g K %.6g L %.6g Gamma",
+                  s.best.cost, s.best.cost / s.baseline.cost, best.delta1, best.delta2, best.K,
+                  best.L);
+    std::string out = buf;
+    for (double g : best.Gamma) {
+      std::snprintf(buf, sizeof buf, " %.6g", g);
+      out += buf;
+    }
+    return out + "\n";
+  }
+
+ private:
+  nlohmann::ordered_json PointJson(const Evaluation& e) const {
+    nlohmann::ordered_json j;
+    j["gains"] = GainsToOrderedJson(e.design.front());
+    j["cost"] = JsonNumber(e.cost);
+    j["feasible"] = e.feasible;
+    j["max_violation"] = e.max_violation;
+    const StabilityReport r =
+        CheckStability(problem_.Setup(), problem_.scenarios, e.design.front(), threads_);
+    j["criteria"] = CriteriaToJson(r.criteria);
+    j["scenarios"] = nlohmann::ordered_json::array();
+    for (std::size_t s = 0; s < e.metrics.size(); ++s)
+      j["scenarios"].push_back({{"family", std::string(ToString(problem_.scenarios[s].family))},
+                                {"parameters", DisturbanceToJson(problem_.scenarios[s])},
+                                {"metrics", MetricsToJson(e.metrics[s])}});
+    return j;
+  }
+
+  Problem problem_;
+  int threads_;
+};
+
+// --- the flow -------------------------------------------------------------------------------------
+
+/// The staging directory's history.csv while the search runs: one row per evaluation in
+/// evaluation order, flushed at least every kFlushSeconds and at the first feasible point (the
+/// committed history.csv is the final one, in the tuner's merged order).
+class LiveHistory {
+ public:
+  static constexpr double kFlushSeconds = 2.0;
+  LiveHistory(const std::string& path, const TuneJob& job)
+      : job_(job), f_(std::fopen(path.c_str(), "w")) {
+    if (f_) {
+      std::fputs(job_.HistoryHeader().c_str(), f_);
+      std::fflush(f_);
+    }
+  }
+  ~LiveHistory() { Close(); }
+  LiveHistory(const LiveHistory&) = delete;
+  LiveHistory& operator=(const LiveHistory&) = delete;
+  void Add(const HistoryRow& r) {
+    if (!f_) return;
+    std::fputs(job_.HistoryLine(r).c_str(), f_);
+    if (r.elapsed - last_flush_ >= kFlushSeconds || (r.feasible && !any_feasible_)) {
+      std::fflush(f_);
+      last_flush_ = r.elapsed;
+    }
+    any_feasible_ = any_feasible_ || r.feasible;
+  }
+  void Close() {
+    if (f_) std::fclose(f_);
+    f_ = nullptr;
+  }
+
+ private:
+  const TuneJob& job_;
+  std::FILE* f_;
+  double last_flush_ = 0.0;
+  bool any_feasible_ = false;
+};
+
+/// What a run is: the problem and the options, from the flags or, with --resume, from the
+/// journal's header.
+struct RunSpec {
+  std::string problem, algorithm, budget, seed;
+  double time_limit = 0;
+  std::vector<std::string> gains_from;
+  std::string fingerprint;  ///< of the problem text the journal answers (resume only)
+};
+
+RunSpec SpecFromJournal(const std::string& journal) {
+  const nlohmann::json h = EvaluationJournal::Resume(journal).Header();
+  RunSpec r;
+  try {
+    r.problem = h.at("problem").get<std::string>();
+    r.algorithm = h.at("algorithm").get<std::string>();
+    r.budget = std::to_string(h.at("budget").get<long>());
+    r.seed = std::to_string(h.at("seed").get<std::uint64_t>());
+    r.time_limit = h.at("time_limit").get<double>();
+    if (h.contains("gains_from")) r.gains_from = h.at("gains_from").get<std::vector<std::string>>();
+    r.fingerprint = h.value("problem_fnv1a", "");
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(journal, 1, "", std::string("journal header: ") + e.what());
+  }
+  return r;
 }
 
 int RunTune(const TuneArgs& a) {
-  const std::optional<Algorithm> algorithm = AlgorithmFromString(a.algorithm);
+  // Everything about the inputs and the output directory is checked before the search.
+  const bool resume = !a.resume.empty();
+  std::unique_ptr<OutputSet> set;
+  RunSpec spec{a.problem, a.algorithm, a.budget, a.seed, a.time_limit, a.gains_from, ""};
+  if (resume) {
+    if (!a.problem.empty() || !a.out.empty() || !a.gains_from.empty())
+      throw InputError("--resume", 0, "",
+                       "takes the problem and the options from DIR's journal: give only "
+                       "--resume DIR (and --threads, --quiet)");
+    set = std::make_unique<OutputSet>(a.resume, "--resume");
+    const std::string journal = set->ResumableJournal();
+    if (journal.empty())
+      throw InputError(a.resume, 0, "", "--resume: no journal to resume (neither " +
+                                            set->Staging() + "/journal.txt nor " + set->Dir() +
+                                            "/journal.txt exists)");
+    spec = SpecFromJournal(journal);
+  } else if (a.problem.empty()) {
+    throw InputError("tune", 0, "", "a PROBLEM file is required (or --resume DIR)");
+  }
+  const std::optional<Algorithm> algorithm = AlgorithmFromString(spec.algorithm);
   if (!algorithm)
-    throw InputError("--algorithm", 0, "", "unknown algorithm '" + a.algorithm +
-                                               "'; one of:\n" + AlgorithmHelp());
-  if (a.budget <= 0) throw InputError("--budget", 0, "", "must be > 0 (evaluations)");
-  AnyProblem any = LoadAnyProblem(a.problem);
-  const VehicleProblem* vehicle = std::get_if<VehicleProblem>(&any);
-  if (!vehicle && !a.gains_from.empty())
-    throw InputError("--gains-from", 0, "", "is for vehicle problems (a [vehicle] table)");
-
+    throw InputError("--algorithm", 0, "", "unknown algorithm '" + spec.algorithm + "' (one of " +
+                                               AlgorithmNames() + ")");
   TuneOptions opt;
   opt.algorithm = *algorithm;
-  opt.budget = a.budget;
-  opt.time_limit = a.time_limit;
-  opt.seed = a.seed;
+  opt.budget = static_cast<long>(ParseInteger(spec.budget, "--budget", 1, kMaxBudget));
+  opt.seed = ParseInteger(spec.seed, "--seed", 0, std::numeric_limits<std::uint64_t>::max());
+  opt.time_limit = spec.time_limit;
   opt.threads = a.threads;
-  opt.stop = &g_stop;
-  const bool tty = ::isatty(STDERR_FILENO) != 0;
-  double last_line = -10.0;
-  if (!a.quiet)
-    opt.progress = [&](const TuneProgress& p) {
-      const double eta =
-          p.evaluations > 0 && p.budget > p.evaluations
-              ? p.elapsed * static_cast<double>(p.budget - p.evaluations) / static_cast<double>(p.evaluations)
-              : 0.0;
-      char buf[256];
-      std::snprintf(buf, sizeof buf,
-                    "tune %-10s %6ld/%ld evals  best feasible %-12.6g  %6.1f s  ETA %5.0f s",
-                    p.stage.c_str(), p.evaluations, p.budget, p.best_cost, p.elapsed, eta);
-      if (tty) {
-        std::fprintf(stderr, "\r%s", buf);
-      } else if (p.elapsed - last_line >= 5.0) {
-        std::fprintf(stderr, "%s\n", buf);
-        last_line = p.elapsed;
-      }
-    };
-  if (vehicle) {
-    std::signal(SIGINT, OnInterrupt);
-    const int rc = RunVehicleTune(
-        *vehicle, VehicleTuneArgs{a.problem, a.out, a.gains_from, a.budget, a.threads}, opt);
-    std::signal(SIGINT, SIG_DFL);
-    if (!a.quiet && tty) std::fprintf(stderr, "\n");
-    return rc;
-  }
-  const Problem problem = std::get<Problem>(std::move(any));
-  const std::string out_dir = a.out.empty() ? "runs/" + problem.name : a.out;
-  std::signal(SIGINT, OnInterrupt);
-  const TuneSummary s = Tune(problem, opt);
-  std::signal(SIGINT, SIG_DFL);
-  if (!a.quiet && tty) std::fprintf(stderr, "\n");
+  opt.stop = StopSignals::Flag();
 
+  std::string problem_text;
+  AnyProblem any = LoadAnyProblem(spec.problem, &problem_text);
+  if (resume && spec.fingerprint != Fingerprint(problem_text))
+    throw InputError(spec.problem, 0, "",
+                     "changed since the run in " + set->Dir() +
+                         " started (its journal answers the old problem): start a new run");
+  std::unique_ptr<TuneJob> job;
+  if (auto* vehicle = std::get_if<VehicleProblem>(&any)) {
+    job = MakeVehicleTuneJob(std::move(*vehicle), spec.gains_from, opt);
+  } else {
+    if (!spec.gains_from.empty())
+      throw InputError("--gains-from", 0, "", "is for vehicle problems (a [vehicle] table)");
+    job = MakeChannelTuneJob(std::get<Problem>(std::move(any)), opt);
+  }
+  if (!set)
+    set = std::make_unique<OutputSet>(
+        a.out.empty() ? "runs/" + SafeDirectoryName(job->Name()) : a.out,
+        a.out.empty() ? "the default output directory runs/<name>" : "--out");
+  const std::string out_dir = set->Dir();
+
+  set->Begin(resume);
+  std::unique_ptr<EvaluationJournal> journal;
+  if (resume) {
+    journal = std::make_unique<EvaluationJournal>(
+        EvaluationJournal::Resume(set->StagingPath("journal.txt")));
+  } else {
+    nlohmann::json header = job->JournalHeader();
+    header["problem"] = std::filesystem::absolute(spec.problem).lexically_normal().string();
+    header["problem_fnv1a"] = Fingerprint(problem_text);
+    header["algorithm"] = spec.algorithm;
+    header["budget"] = opt.budget;
+    header["seed"] = opt.seed;
+    header["time_limit"] = opt.time_limit;
+    std::vector<std::string> gains_from;  // absolute: --resume may run from elsewhere
+    for (const std::string& g : spec.gains_from)
+      gains_from.push_back(std::filesystem::absolute(g).lexically_normal().string());
+    header["gains_from"] = gains_from;
+    journal = std::make_unique<EvaluationJournal>(
+        EvaluationJournal::Create(set->StagingPath("journal.txt"), header));
+  }
+  opt.journal = journal.get();
+  LiveHistory live(set->StagingPath("history.csv"), *job);
+  opt.on_evaluation = [&live](const HistoryRow& r) { live.Add(r); };
+
+  const StopSignals signals;
+  std::optional<TuneSummary> run;
+  {
+    ProgressLine line(a.quiet);
+    if (!a.quiet)
+      opt.progress = [&line](const TuneProgress& p) { line.Show(TuneProgressText("tune", p), p.elapsed); };
+    run = job->Run(opt);
+  }
+  const TuneSummary& s = *run;
+  live.Close();
+
+  const std::string signal_name = StopSignals::Received();
+  const std::string termination =
+      signal_name.empty() ? s.termination : "interrupted by " + signal_name + ": best point so far";
   nlohmann::ordered_json j;
-  j["problem"] = problem.name;
-  j["problem_file"] = problem.path;
-  j["channel"] = std::string(ToString(problem.channel));  // for tune --gains-from (vehicles)
+  j["problem"] = job->Name();
+  j["problem_file"] = spec.problem;
   j["algorithm"] = s.algorithm;
   j["seed"] = s.seed;
   j["threads"] = a.threads;
-  j["budget"] = a.budget;
+  j["budget"] = opt.budget;
   j["evaluations"] = s.evaluations;          // budget units (an autodiff rollout counts 60/S)
   j["evaluated_points"] = s.history.size();  // rows of history.csv
   j["wall_time_s"] = s.wall_time;
   j["interrupted"] = s.interrupted;
-  j["termination"] = s.termination;
+  j["termination"] = termination;
+  if (!signal_name.empty()) j["signal"] = signal_name;
+  j["resumed"] = resume;
+  j["replayed_evaluations"] = s.replayed;  // answered from the journal (--resume)
   j["found_feasible"] = s.found_feasible;
-  j["constraints"] = std::string(ToString(problem.search.constraints));
-  const double ratio = s.best.cost / s.baseline.cost;
-  j["objective_ratio"] = JsonNumber(ratio);
+  j["objective_ratio"] = JsonNumber(s.best.cost / s.baseline.cost);
   j["stages"] = s.stages;
-  j["baseline"] = PointJson(problem, s.baseline, a.threads);
-  j["tuned"] = PointJson(problem, s.best, a.threads);
-  WriteOutput(out_dir + "/summary.json", j.dump(2) + "\n");
-  WriteOutput(out_dir + "/history.csv", HistoryCsv(s));
-  if (s.found_feasible) {
-    // Exactly the --gains format; an interrupted run is marked in summary.json.
-    WriteOutput(out_dir + "/gains.json", GainsToOrderedJson(s.best.design.front()).dump(2) + "\n");
-  }
+  job->Describe(s, j);
+  // One set: summary, history, the journal and (only if feasible) gains.json, swapped into
+  // DIR at once, so no stale gains.json of an earlier run can sit beside this summary.
+  std::string history = job->HistoryHeader();
+  for (const HistoryRow& r : s.history) history += job->HistoryLine(r);
+  std::map<std::string, std::string> files{{"summary.json", j.dump(2) + "\n"},
+                                           {"history.csv", std::move(history)}};
+  if (s.found_feasible)  // exactly the --gains form; an interrupted run is marked in summary
+    files["gains.json"] = job->GainsJson(s.best.design);
+  journal->Sync();
+  set->Commit(files);
 
-  std::printf("%s: %s, %ld evaluations in %.1f s (%s)\n", problem.name.c_str(),
-              s.algorithm.c_str(), s.evaluations, s.wall_time, s.termination.c_str());
+  std::printf("%s (%s)\n", job->Headline(s).c_str(), termination.c_str());
+  if (resume)
+    std::printf("  resumed: %ld evaluations replayed from the journal, %ld simulated\n",
+                s.replayed, s.simulated);
   for (const std::string& st : s.stages) std::printf("  %s\n", st.c_str());
   std::printf("  baseline cost %.6g (%s)\n", s.baseline.cost,
               s.baseline.feasible ? "feasible" : "infeasible");
@@ -168,16 +326,17 @@ int RunTune(const TuneArgs& a) {
                 s.best.max_violation, out_dir.c_str());
     return 1;
   }
-  const Gains& best = s.best.design.front();
-  std::printf("  tuned cost    %.6g (ratio %.4f)  delta1 %.6g delta2 %.6g K %.6g L %.6g Gamma",
-              s.best.cost, ratio, best.delta1, best.delta2, best.K, best.L);
-  for (double g : best.Gamma) std::printf(" %.6g", g);
-  std::printf("\n  wrote %s/{gains.json,summary.json,history.csv}%s\n", out_dir.c_str(),
+  std::printf("%s", job->TunedLines(s).c_str());
+  std::printf("  wrote %s/{gains.json,summary.json,history.csv,journal.txt}%s\n", out_dir.c_str(),
               s.interrupted ? " (interrupted: best point so far)" : "");
   return 0;
 }
 
 }  // namespace
+
+std::unique_ptr<TuneJob> MakeChannelTuneJob(Problem problem, const TuneOptions& options) {
+  return std::make_unique<ChannelTuneJob>(std::move(problem), options);
+}
 
 Command AddTuneCommand(CLI::App& app) {
   auto a = std::make_shared<TuneArgs>();
@@ -185,31 +344,52 @@ Command AddTuneCommand(CLI::App& app) {
       "tune",
       "Search the gains of PROBLEM's [search] boxes that minimise its [objective] over its\n"
       "scenarios, subject to the stability criteria ([search] constraints: paper = C1-C4,\n"
-      "hurwitz = C1, C4, none; D1 and D2 always) and the u_max / tv limits. Writes\n"
-      "DIR/gains.json (readable by --gains), DIR/summary.json and DIR/history.csv, atomically.\n"
-      "Exit 1 if no feasible point was found. Ctrl-C stops and writes the best point so far.\n"
+      "hurwitz = C1, C4, none; D1 and D2 always) and the u_max / tv limits.\n"
+      "Writes DIR/gains.json (readable by --gains; only if a feasible point was found),\n"
+      "DIR/summary.json, DIR/history.csv and DIR/journal.txt as one set: DIR is replaced as a\n"
+      "whole (it must be new, empty or an earlier tune output). While it runs, DIR.partial/\n"
+      "holds the journal of every evaluation and a live history.csv (flushed every 2 s).\n"
+      "Exit 1 if no feasible point was found. Ctrl-C, SIGTERM or SIGHUP stop it and write the\n"
+      "best point so far (\"interrupted\": true). After any stop, even SIGKILL,\n"
+      "`dobtc tune --resume DIR` replays the journal and continues to the same gains as an\n"
+      "uninterrupted run.\n"
       "A vehicle problem (SPEC 10) searches every channel's [vehicle.<ch>.search] together on\n"
       "the coupled vehicle (objective summed over channels, normalised per channel and\n"
       "rollout by the baseline, over scenarios x [uncertainty] plants) and writes the vehicle\n"
       "gains form {\"roll\": {...}, ...}.\n"
       "Algorithms:\n" + AlgorithmHelp());
-  sub->add_option("problem", a->problem, "problem file (TOML, SPEC 8)")->required();
+  sub->add_option("problem", a->problem, "problem file (TOML, SPEC 8 or SPEC 10)")
+      ->check(NonEmptyPath);
   sub->add_option("--algorithm", a->algorithm, "search method (see above)")->capture_default_str();
-  sub->add_option("--budget", a->budget, "objective evaluations (each simulates every scenario)")
+  sub->add_option("--budget", a->budget,
+                  "objective evaluations (each simulates every scenario), 1.." +
+                      std::to_string(kMaxBudget))
       ->capture_default_str();
   sub->add_option("--time-limit", a->time_limit, "stop after this many seconds (0: none)")
-      ->check(CLI::NonNegativeNumber);
-  sub->add_option("--seed", a->seed, "random seed: the same seed gives the same gains")
+      ->check([](const std::string& v) -> std::string {
+        char* end = nullptr;
+        const double x = std::strtod(v.c_str(), &end);
+        if (v.empty() || *end != '\0' || !std::isfinite(x) || x < 0)
+          return "must be a finite number of seconds >= 0 (got '" + v + "')";
+        return "";
+      });
+  sub->add_option("--seed", a->seed, "random seed 0..2^64-1: the same seed gives the same gains")
       ->capture_default_str();
   sub->add_option("--threads", a->threads, "OpenMP threads (results do not depend on it)")
       ->check(CLI::Range(1, 256))
       ->capture_default_str();
-  sub->add_option("--out", a->out, "output directory (default runs/<problem name>)");
+  sub->add_option("--out", a->out, "output directory (default runs/<problem name>)")
+      ->check(NonEmptyPath);
+  sub->add_option("--resume", a->resume,
+                  "continue the run of DIR (killed, interrupted or finished) from its journal, "
+                  "with its problem and options")
+      ->check(NonEmptyPath);
   sub->add_flag("--quiet", a->quiet, "no progress line on stderr");
   sub->add_option("--gains-from", a->gains_from,
                   "vehicle problems: start from these tune output directories (one per\n"
                   "channel, each DIR/gains.json with the channel its summary.json names) or\n"
-                  "vehicle gains files; channels not given start from the file's gains");
+                  "vehicle gains files; channels not given start from the file's gains")
+      ->check(NonEmptyPath);
   return {sub, [a] { return RunTune(*a); }};
 }
 

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "dobtc/atomic_file.hpp"
 #include "dobtc/errors.hpp"
 #include "dobtc/json_io.hpp"
 #include "dobtc/vehicle_json.hpp"
@@ -167,6 +168,7 @@ int RunVehicleSimulate(const VehicleProblem& p, const VehicleSimulateArgs& a) {
     throw InputError("--scenario", 0, "", "must be in 0.." + std::to_string(p.scenarios.size() - 1));
   if (a.plant < 0 || a.plant >= static_cast<int>(p.plants.size()))
     throw InputError("--plant", 0, "", "must be in 0.." + std::to_string(p.plants.size() - 1));
+  CheckSimulateOutputs(a.json, a.trajectory, p.setup.sim.Steps(), a.stride);
   const std::vector<VehicleMetrics> metrics = SimulateVehicleProblem(p, {gains}, a.threads);
 
   if (!a.trajectory.empty()) {
@@ -301,6 +303,7 @@ std::string CheckTable(const VehicleProblem& p, const VehicleGains& g,
 int RunVehicleCheck(const std::vector<VehicleProblem>& problems, const VehicleCheckArgs& a) {
   std::vector<VehicleGains> gains;
   for (const VehicleProblem& p : problems) gains.push_back(VehicleGainsFor(p, a.gains));
+  if (!a.json.empty()) CheckOutputPath(a.json, "--json");  // before the work, not after
   std::vector<VehicleStabilityReport> reports;
   bool all_hold = true;
   for (std::size_t i = 0; i < problems.size(); ++i) {

@@ -32,16 +32,6 @@ struct VehicleCheckArgs {
 /// Exit 0 if every criterion of every problem holds, 1 if any fails.
 int RunVehicleCheck(const std::vector<VehicleProblem>& problems, const VehicleCheckArgs& a);
 
-struct VehicleTuneArgs {
-  std::string problem_file, out;
-  std::vector<std::string> gains_from;  ///< tune output directories (or vehicle gains files)
-  long budget = 0;
-  int threads = 2;
-};
-/// Runs `tune` on a vehicle problem with the options the CLI built (progress, stop flag).
-/// Exit 0, or 1 if no feasible point was found.
-int RunVehicleTune(const VehicleProblem& problem, const VehicleTuneArgs& a, TuneOptions options);
-
 /// The start gains of `tune --gains-from`: each DIR/gains.json replaces its channel's gains
 /// (the channel from DIR/summary.json: "channel", else its problem_file's [channel] name); a
 /// vehicle tune directory (or a vehicle gains file) replaces every channel it names. Two

@@ -1,16 +1,18 @@
 // dobtc tune VEHICLE.toml [--gains-from DIR...]: all four channels' gains searched together
 // (SPEC 10) with the design search of tuner.hpp and the vehicle objective
-// (vehicle_objective.hpp). Writes DIR/gains.json in the vehicle form, DIR/summary.json and
-// DIR/history.csv.
+// (vehicle_objective.hpp): the vehicle's TuneJob (search_run.hpp). tune_command.cpp runs it
+// like a channel problem's (output set, journal, --resume); gains.json is the vehicle form.
 
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "search_run.hpp"
 #include "vehicle_commands.hpp"
 #include "dobtc/errors.hpp"
 #include "dobtc/json_io.hpp"
@@ -41,30 +43,6 @@ nlohmann::ordered_json PointJson(const VehicleProblem& p, const VehicleObjective
   j["criteria"]["vehicle"] = CriteriaToJson({r.c6});
   j["rollouts"] = DrawSummaryJson(r.draws);  // the rollouts C6 was read from
   return j;
-}
-
-std::string HistoryCsv(const TuneSummary& s) {
-  std::string out = "evaluation,elapsed_s,stage,cost,feasible,max_violation,best_feasible_cost";
-  for (int c = 0; c < kVehicleChannels; ++c)
-    for (const char* k : {"delta1", "delta2", "K", "L", "Gamma"})
-      out += "," + ChannelName(c) + "." + k;
-  out += "\n";
-  char buf[256];
-  for (const HistoryRow& r : s.history) {
-    std::snprintf(buf, sizeof buf, "%ld,%.3f,%s,%.10g,%d,%.6g,%.10g", r.evaluation, r.elapsed,
-                  r.stage.c_str(), r.cost, r.feasible ? 1 : 0, r.max_violation, r.best_feasible);
-    out += buf;
-    for (const Gains& g : r.design) {
-      std::snprintf(buf, sizeof buf, ",%.10g,%.10g,%.10g,%.10g,", g.delta1, g.delta2, g.K, g.L);
-      out += buf;
-      for (std::size_t j = 0; j < g.Gamma.size(); ++j) {
-        std::snprintf(buf, sizeof buf, "%s%.10g", j ? " " : "", g.Gamma[j]);
-        out += buf;
-      }
-    }
-    out += "\n";
-  }
-  return out;
 }
 
 /// The channel a channel tune directory was tuned for.
@@ -117,68 +95,112 @@ VehicleGains GainsFrom(const VehicleProblem& problem, const std::vector<std::str
   return g;
 }
 
-int RunVehicleTune(const VehicleProblem& p, const VehicleTuneArgs& a, TuneOptions opt) {
-  const VehicleGains start = GainsFrom(p, a.gains_from);
-  const std::string out_dir = a.out.empty() ? "runs/" + p.name : a.out;
-  const SearchSpace01 space = VehicleSearchSpace(p, p.baseline);
-  if (space.Dimension() == 0)
-    throw InputError(p.path, 0, "[vehicle.<channel>.search]",
-                     "nothing to search: give at least one channel's gain a [lo, hi] box");
-  const VehicleObjectiveEvaluator evaluator(p, p.baseline, a.threads);
-  if (!a.gains_from.empty()) opt.warm_start.push_back(ToDesign(start));
-  const TuneSummary s = TuneDesign(evaluator, space, opt, nullptr);
+namespace {
 
-  nlohmann::ordered_json j;
-  j["problem"] = p.name;
-  j["problem_file"] = p.path;
-  j["kind"] = "vehicle";
-  j["algorithm"] = s.algorithm;
-  j["seed"] = s.seed;
-  j["threads"] = a.threads;
-  j["budget"] = a.budget;
-  j["evaluations"] = s.evaluations;
-  j["evaluated_points"] = s.history.size();
-  j["rollouts_per_evaluation"] = p.RolloutCount();
-  j["wall_time_s"] = s.wall_time;
-  j["interrupted"] = s.interrupted;
-  j["termination"] = s.termination;
-  j["found_feasible"] = s.found_feasible;
-  j["gains_from"] = a.gains_from;
-  nlohmann::ordered_json searched = nlohmann::ordered_json::array();
-  for (const SearchParameter& q : space.Parameters()) searched.push_back(q.name);
-  j["searched"] = searched;
-  j["objective_ratio"] = JsonNumber(s.best.cost / s.baseline.cost);
-  j["stages"] = s.stages;
-  j["baseline"] = PointJson(p, evaluator, s.baseline, a.threads);
-  j["tuned"] = PointJson(p, evaluator, s.best, a.threads);
-  WriteOutput(out_dir + "/summary.json", j.dump(2) + "\n");
-  WriteOutput(out_dir + "/history.csv", HistoryCsv(s));
-  if (s.found_feasible)
-    WriteOutput(out_dir + "/gains.json",
-                VehicleGainsToJson(ToVehicleGains(s.best.design)).dump(2) + "\n");
+/// The vehicle kind of tune (search_run.hpp): all four channels' gains together.
+class VehicleTuneJob : public TuneJob {
+ public:
+  VehicleTuneJob(VehicleProblem problem, const std::vector<std::string>& gains_from,
+                 const TuneOptions& options)
+      : p_(std::move(problem)),
+        gains_from_(gains_from),
+        threads_(options.threads),
+        space_(VehicleSearchSpace(p_, p_.baseline)) {
+    if (options.budget < 1) throw InputError("--budget", 0, "", "must be >= 1 evaluation");
+    if (space_.Dimension() == 0)
+      throw InputError(p_.path, 0, "[vehicle.<channel>.search]",
+                       "nothing to search: give at least one channel's gain a [lo, hi] box");
+    if (options.algorithm == Algorithm::kCeres)
+      throw InputError("--algorithm", 0, "",
+                       "ceres refines channel problems only (a vehicle has no autodiff path)");
+    start_ = GainsFrom(p_, gains_from_);  // before the baseline is simulated: bad input first
+    evaluator_ = std::make_unique<VehicleObjectiveEvaluator>(p_, p_.baseline, threads_);
+  }
 
-  std::printf("%s: vehicle, %s, %ld evaluations (%zu rollouts each) in %.1f s (%s)\n",
-              p.name.c_str(), s.algorithm.c_str(), s.evaluations, p.RolloutCount(), s.wall_time,
-              s.termination.c_str());
-  for (const std::string& st : s.stages) std::printf("  %s\n", st.c_str());
-  std::printf("  baseline cost %.6g (%s)\n", s.baseline.cost,
-              s.baseline.feasible ? "feasible" : "infeasible");
-  if (!s.found_feasible) {
-    std::printf("  no feasible point found (least violation %.3g); see %s/summary.json\n",
-                s.best.max_violation, out_dir.c_str());
-    return 1;
+  std::string Name() const override { return p_.name; }
+  TuneSummary Run(const TuneOptions& options) const override {
+    TuneOptions opt = options;
+    if (!gains_from_.empty()) opt.warm_start.push_back(ToDesign(start_));
+    return TuneDesign(*evaluator_, space_, opt, nullptr);
   }
-  std::printf("  tuned cost    %.6g (ratio %.4f)\n", s.best.cost, s.best.cost / s.baseline.cost);
-  for (int c = 0; c < kVehicleChannels; ++c) {
-    const Gains& g = s.best.design[static_cast<std::size_t>(c)];
-    std::printf("    %-8s delta1 %.6g delta2 %.6g K %.6g L %.6g Gamma", ChannelName(c).c_str(),
-                g.delta1, g.delta2, g.K, g.L);
-    for (double x : g.Gamma) std::printf(" %.6g", x);
-    std::printf("%s\n", p.search[c] ? "" : "  (not searched)");
+
+  std::string HistoryHeader() const override {
+    std::string out = "evaluation,elapsed_s,stage,cost,feasible,max_violation,best_feasible_cost";
+    for (int c = 0; c < kVehicleChannels; ++c)
+      for (const char* k : {"delta1", "delta2", "K", "L", "Gamma"})
+        out += "," + ChannelName(c) + "." + k;
+    return out + "\n";
   }
-  std::printf("  wrote %s/{gains.json,summary.json,history.csv}%s\n", out_dir.c_str(),
-              s.interrupted ? " (interrupted: best point so far)" : "");
-  return 0;
+  std::string HistoryLine(const HistoryRow& r) const override {
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "%ld,%.3f,%s,%.10g,%d,%.6g,%.10g", r.evaluation, r.elapsed,
+                  r.stage.c_str(), r.cost, r.feasible ? 1 : 0, r.max_violation, r.best_feasible);
+    std::string out = buf;
+    for (const Gains& g : r.design) {
+      std::snprintf(buf, sizeof buf, ",%.10g,%.10g,%.10g,%.10g,", g.delta1, g.delta2, g.K, g.L);
+      out += buf;
+      for (std::size_t j = 0; j < g.Gamma.size(); ++j) {
+        std::snprintf(buf, sizeof buf, "%s%.10g", j ? " " : "", g.Gamma[j]);
+        out += buf;
+      }
+    }
+    return out + "\n";
+  }
+
+  void Describe(const TuneSummary& s, nlohmann::ordered_json& j) const override {
+    j["kind"] = "vehicle";
+    j["rollouts_per_evaluation"] = p_.RolloutCount();
+    j["gains_from"] = gains_from_;
+    nlohmann::ordered_json searched = nlohmann::ordered_json::array();
+    for (const SearchParameter& q : space_.Parameters()) searched.push_back(q.name);
+    j["searched"] = searched;
+    j["baseline"] = PointJson(p_, *evaluator_, s.baseline, threads_);
+    j["tuned"] = PointJson(p_, *evaluator_, s.best, threads_);
+  }
+  std::string GainsJson(const Design& d) const override {
+    return VehicleGainsToJson(ToVehicleGains(d)).dump(2) + "\n";
+  }
+  std::string Headline(const TuneSummary& s) const override {
+    char buf[512];
+    std::snprintf(buf, sizeof buf, "%s: vehicle, %s, %ld evaluations (%zu rollouts each) in %.1f s",
+                  p_.name.c_str(), s.algorithm.c_str(), s.evaluations, p_.RolloutCount(),
+                  s.wall_time);
+    return buf;
+  }
+  std::string TunedLines(const TuneSummary& s) const override {
+    char buf[512];
+    std::snprintf(buf, sizeof buf, "  tuned cost    %.6g (ratio %.4f)\n", s.best.cost,
+                  s.best.cost / s.baseline.cost);
+    std::string out = buf;
+    for (int c = 0; c < kVehicleChannels; ++c) {
+      const Gains& g = s.best.design[static_cast<std::size_t>(c)];
+      std::snprintf(buf, sizeof buf, "    %-8s delta1 %.6g delta2 %.6g K %.6g L %.6g Gamma",
+                    ChannelName(c).c_str(), g.delta1, g.delta2, g.K, g.L);
+      out += buf;
+      for (double x : g.Gamma) {
+        std::snprintf(buf, sizeof buf, " %.6g", x);
+        out += buf;
+      }
+      out += p_.search[c] ? "\n" : "  (not searched)\n";
+    }
+    return out;
+  }
+
+ private:
+  VehicleProblem p_;
+  std::vector<std::string> gains_from_;
+  int threads_;
+  SearchSpace01 space_;
+  VehicleGains start_;
+  std::unique_ptr<VehicleObjectiveEvaluator> evaluator_;
+};
+
+}  // namespace
+
+std::unique_ptr<TuneJob> MakeVehicleTuneJob(VehicleProblem problem,
+                                            const std::vector<std::string>& gains_from,
+                                            const TuneOptions& options) {
+  return std::make_unique<VehicleTuneJob>(std::move(problem), gains_from, options);
 }
 
 }  // namespace dobtc::cli

@@ -172,19 +172,36 @@ std::vector<VehicleMetrics> SimulateVehicleLanes(const VehicleSetup& setup,
   std::vector<VehicleMetrics> out(lanes.size());
   const VehicleModelConstants model = ModelConstantsOf(setup);
   const int n_items = static_cast<int>(items.size());
-  const int threads = std::max(1, options.threads);
+  // No more threads than work items (an idle team member would only spin at the barrier).
+  const int threads = std::max(1, std::min(options.threads, std::max(1, n_items)));
+  // Every allocation happens here, before the parallel region (an exception inside it would
+  // terminate the process): one simpson-window ring per thread, sized for the largest orders.
+  std::array<int, kVehicleChannels> max_q{};
+  for (const VehicleGains& g : gains)
+    for (int c = 0; c < kVehicleChannels; ++c)
+      max_q[c] = std::max(max_q[c], g.channel[static_cast<std::size_t>(c)].Order());
+  const std::size_t ring_entries = VehicleRingSize(setup.sim, max_q);
+  std::vector<std::vector<LanePack>> pack_rings(static_cast<std::size_t>(threads));
+  std::vector<std::vector<double>> scalar_rings(static_cast<std::size_t>(threads));
+  for (int t = 0; t < threads; ++t) {
+    pack_rings[static_cast<std::size_t>(t)].resize(ring_entries);
+    scalar_rings[static_cast<std::size_t>(t)].resize(ring_entries);
+  }
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
   for (int it = 0; it < n_items; ++it) {
+    const std::size_t tid = static_cast<std::size_t>(omp_get_thread_num());
     const std::vector<int>& members = items[static_cast<std::size_t>(it)];
     if (members.size() == 1) {
       const VehicleLane& l = lanes[static_cast<std::size_t>(members[0])];
-      out[static_cast<std::size_t>(members[0])] = SimulateVehicle(
+      std::vector<double>& ring = scalar_rings[tid];
+      out[static_cast<std::size_t>(members[0])] = SimulateVehicleInto(
           setup, plants[static_cast<std::size_t>(l.plant)],
-          gains[static_cast<std::size_t>(l.gains)], scenarios[static_cast<std::size_t>(l.scenario)]);
+          gains[static_cast<std::size_t>(l.gains)], scenarios[static_cast<std::size_t>(l.scenario)],
+          ring.empty() ? nullptr : ring.data());
       continue;
     }
     const VehicleBlock in = MakeBlock(setup, plants, gains, scenarios, lanes, members);
-    std::vector<LanePack> ring(static_cast<std::size_t>(VehicleRingSize(setup.sim, in.q)));
+    std::vector<LanePack>& ring = pack_rings[tid];
     VehicleMetricsAccumulator<LanePack> metrics(setup.sim);
     RunVehicleBlock(model, setup.sim, in, ring.empty() ? nullptr : ring.data(), &metrics);
     for (std::size_t i = 0; i < members.size(); ++i)

@@ -108,7 +108,7 @@ VehicleMetrics SimulateVehicle(const VehicleSetup& setup, const VehicleParameter
     kg[c] = ToKernelGains(gains.channel[c]);
     q[c] = gains.channel[c].Order();
   }
-  std::vector<double> ring(static_cast<std::size_t>(VehicleRingSize(setup.sim, q)));
+  std::vector<double> ring(VehicleRingSize(setup.sim, q));
   double* ring_data = ring.empty() ? nullptr : ring.data();
   VehicleMetricsAccumulator<double> metrics(setup.sim);
   if (options.trajectory) {
@@ -118,6 +118,26 @@ VehicleMetrics SimulateVehicle(const VehicleSetup& setup, const VehicleParameter
   } else {
     RunVehicleLoop(setup, plant, kg, q, scenario, ring_data, metrics);
   }
+  return metrics.Result(0);
+}
+
+VehicleMetrics SimulateVehicleInto(const VehicleSetup& setup, const VehicleParameters& plant,
+                                   const VehicleGains& gains, const VehicleScenario& scenario,
+                                   double* ring) noexcept {
+  std::array<GainsT<double>, kVehicleChannels> kg{};
+  std::array<int, kVehicleChannels> q{};
+  for (std::size_t c = 0; c < kg.size(); ++c) {
+    const Gains& g = gains.channel[c];
+    kg[c].delta1 = g.delta1;
+    kg[c].delta2 = g.delta2;
+    kg[c].K = g.K;
+    kg[c].L = g.L;
+    for (int j = 0; j <= kMaxObserverOrder; ++j)
+      kg[c].Gamma[j] = j <= g.Order() ? g.Gamma[static_cast<std::size_t>(j)] : 0.0;
+    q[c] = g.Order();
+  }
+  VehicleMetricsAccumulator<double> metrics(setup.sim);
+  RunVehicleLoop(setup, plant, kg, q, scenario, ring, metrics);
   return metrics.Result(0);
 }
 

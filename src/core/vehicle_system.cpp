@@ -75,8 +75,9 @@ std::array<DisturbanceCoefficients<double>, kVehicleChannels> CoefficientsOf(
   return out;
 }
 
-int VehicleRingSize(const SimulationOptions& sim, const std::array<int, kVehicleChannels>& q) {
-  return (q[0] + q[1] + q[2] + q[3]) * sim.Rule().RingSize();
+std::size_t VehicleRingSize(const SimulationOptions& sim,
+                            const std::array<int, kVehicleChannels>& q) {
+  return static_cast<std::size_t>(q[0] + q[1] + q[2] + q[3]) * sim.Rule().RingSize();
 }
 
 }  // namespace dobtc

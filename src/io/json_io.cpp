@@ -1,12 +1,20 @@
 #include "dobtc/json_io.hpp"
 
 #include <cmath>
-#include <fstream>
+#include <cstdint>
+#include <set>
 #include <string>
+#include <vector>
 
 #include "dobtc/errors.hpp"
+#include "dobtc/input_file.hpp"
 
 namespace dobtc {
+namespace {
+/// A gains file is a few hundred bytes and a tune summary a few hundred kilobytes; more than
+/// this is not one of ours (and is not read into memory).
+constexpr std::uintmax_t kMaxJsonFileBytes = 16u << 20;
+}  // namespace
 
 nlohmann::ordered_json MetricsToJson(const Metrics& m) {
   nlohmann::ordered_json j;
@@ -74,6 +82,7 @@ Gains GainsFromJson(const nlohmann::json& j, const std::string& where,
     if (!j.contains(key)) throw InputError(where, 0, key_prefix + key, "missing");
     if (!j[key].is_number()) throw InputError(where, 0, key_prefix + key, "must be a number");
     *out = j[key].get<double>();
+    if (!std::isfinite(*out)) throw InputError(where, 0, key_prefix + key, "must be finite");
   };
   number("delta1", &g.delta1);
   number("delta2", &g.delta2);
@@ -90,20 +99,47 @@ Gains GainsFromJson(const nlohmann::json& j, const std::string& where,
   for (const auto& x : G) {
     if (!x.is_number()) throw InputError(where, 0, gamma, "entries must be numbers");
     g.Gamma.push_back(x.get<double>());
+    if (!std::isfinite(g.Gamma.back())) throw InputError(where, 0, gamma, "entries must be finite");
   }
   return g;
 }
 
-nlohmann::json LoadJsonFile(const std::string& path, const char* what) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, 0, "", std::string("cannot open ") + what);
+nlohmann::json ParseJsonStrict(const std::string& text, const std::string& source) {
+  // Duplicate keys are an error (nlohmann keeps the last one silently): the parser callback
+  // sees every key with its depth, and one key set per open object is kept.
+  std::vector<std::set<std::string>> keys;
+  std::string duplicate;
+  const nlohmann::json::parser_callback_t check = [&](int depth, nlohmann::json::parse_event_t ev,
+                                                      nlohmann::json& parsed) {
+    using E = nlohmann::json::parse_event_t;
+    const std::size_t d = static_cast<std::size_t>(depth);
+    if (ev == E::object_start) {
+      if (keys.size() < d + 1) keys.resize(d + 1);
+      keys[d].clear();
+    } else if (ev == E::key && d >= 1 && d <= keys.size()) {
+      const std::string& k = parsed.get_ref<const std::string&>();
+      if (!keys[d - 1].insert(k).second && duplicate.empty()) duplicate = k;
+    }
+    return true;
+  };
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(in);
+    j = nlohmann::json::parse(text, check);
   } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(path, 0, "", std::string("invalid JSON: ") + e.what());
+    throw InputError(source, 0, "", std::string("invalid JSON: ") + e.what());
+  } catch (const nlohmann::json::exception& e) {  // e.g. a number out of double range
+    throw InputError(source, 0, "", std::string("invalid JSON: ") + e.what());
   }
+  if (!duplicate.empty()) throw InputError(source, 0, duplicate, "duplicate key");
   return j;
+}
+
+nlohmann::json LoadJsonFile(const std::string& path, const char* what) {
+  return ParseJsonStrict(ReadInputFile(path, what, kMaxJsonFileBytes), path);
+}
+
+Gains ParseGainsJson(const std::string& text, const std::string& source) {
+  return GainsFromJson(ParseJsonStrict(text, source), source);
 }
 
 Gains LoadGainsFile(const std::string& path) {

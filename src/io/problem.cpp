@@ -99,13 +99,25 @@ class ProblemParser {
       reader_.Fail(*n, "[[scenario]]", "must be an array of tables: write [[scenario]], not [scenario]");
     const toml::array& list = reader_.Array(*n, "[[scenario]]", "an array of tables");
     if (list.empty()) reader_.Fail(*n, "[[scenario]]", what);
+    std::vector<ScenarioSpec> specs;
+    std::int64_t total = 0;
     for (std::size_t i = 0; i < list.size(); ++i) {
       const std::string prefix = "[[scenario]] #" + std::to_string(i + 1) + " ";
       if (!list[i].is_table())
         reader_.Fail(list[i], prefix.substr(0, prefix.size() - 1),
                      "must be a table (got " + TypeName(list[i]) + ")");
-      const ScenarioSpec spec =
-          internal::ReadScenario(Section(reader_, prefix, *list[i].as_table()));
+      const Section section(reader_, prefix, *list[i].as_table());
+      const ScenarioSpec spec = internal::ReadScenario(section);
+      total += spec.count;
+      if (total > internal::kMaxScenarioCount)
+        section.Fail("count", "the scenarios add up to " + std::to_string(total) +
+                                  " rollouts per evaluation, more than the " +
+                                  std::to_string(internal::kMaxScenarioCount) + " allowed");
+      specs.push_back(spec);
+    }
+    // Expanded only once the total is known to be within bounds.
+    problem_.scenarios.reserve(static_cast<std::size_t>(total));
+    for (const ScenarioSpec& spec : specs) {
       problem_.scenario_specs.push_back(spec);
       for (const Disturbance& d : SampleScenarios(spec)) problem_.scenarios.push_back(d);
     }
@@ -173,8 +185,11 @@ Problem ParseProblem(const std::string& toml_text, const std::string& source) {
   return ProblemParser(source, root).Parse();
 }
 
-Problem LoadProblem(const std::string& path) {
-  return ParseProblem(internal::ReadProblemText(path), path);
+Problem LoadProblem(const std::string& path, std::string* text) {
+  std::string content = internal::ReadProblemText(path);
+  Problem p = ParseProblem(content, path);
+  if (text) *text = std::move(content);
+  return p;
 }
 
 }  // namespace dobtc

@@ -2,12 +2,10 @@
 
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <limits>
-#include <sstream>
 
 #include "dobtc/errors.hpp"
+#include "dobtc/input_file.hpp"
 #include "dobtc/metrics.hpp"
 
 namespace dobtc {
@@ -144,6 +142,11 @@ Box ValueReader::BoxOf(const toml::node& n, const std::string& key) const {
     Fail(n, key, "must be a [lo, hi] box (got " + std::to_string(a.size()) + " entries)");
   const double lo = Number(a[0], key), hi = Number(a[1], key);
   if (lo > hi) Fail(n, key, "lo > hi in [" + Show(lo) + ", " + Show(hi) + "]");
+  // The unit-cube map needs hi - lo (linear) or hi / lo (log boxes, lo > 0) as a number.
+  if (!std::isfinite(hi - lo))
+    Fail(n, key, "the span hi - lo of [" + Show(lo) + ", " + Show(hi) + "] overflows");
+  if (lo > 0.0 && !std::isfinite(hi / lo))
+    Fail(n, key, "the ratio hi / lo of [" + Show(lo) + ", " + Show(hi) + "] overflows");
   return {lo, hi};
 }
 
@@ -242,7 +245,81 @@ const toml::table* Section::SubTable(std::string_view key, const std::string& sh
 
 // --- files ------------------------------------------------------------------------------------
 
+namespace {
+
+/// TOML allows non-ASCII text only inside strings and comments (bare keys are ASCII). Anything
+/// else is invalid TOML anyway, and toml++ 3.3.0 must not see it: its whitespace test
+/// (is_non_ascii_horizontal_whitespace) reaches __builtin_unreachable() for e.g. U+00A1 there,
+/// undefined behaviour in the release library (found by the problem fuzzer). So such a byte is
+/// an InputError naming its line, before toml++ parses anything. A UTF-8 BOM at the start is
+/// fine.
+void RejectNonAsciiOutsideStrings(const std::string& t, const std::string& source) {
+  enum class In { kCode, kComment, kBasic, kLiteral, kMlBasic, kMlLiteral } in = In::kCode;
+  int line = 1;
+  std::size_t i = t.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0;
+  for (; i < t.size(); ++i) {
+    const char c = t[i];
+    if (c == '\n') {
+      ++line;
+      // Comments end here; so do basic and literal strings at the latest (a newline in them is
+      // a TOML error that toml++ reports).
+      if (in == In::kComment || in == In::kBasic || in == In::kLiteral) in = In::kCode;
+      continue;
+    }
+    switch (in) {
+      case In::kCode:
+        if (static_cast<unsigned char>(c) >= 0x80)
+          throw InputError(source, line, "",
+                           "invalid TOML: a non-ASCII character outside a string or comment");
+        if (c == '#') in = In::kComment;
+        if (c == '"') {
+          if (t.compare(i, 3, "\"\"\"") == 0) {
+            in = In::kMlBasic;
+            i += 2;
+          } else {
+            in = In::kBasic;
+          }
+        }
+        if (c == '\'') {
+          if (t.compare(i, 3, "\'\'\'") == 0) {
+            in = In::kMlLiteral;
+            i += 2;
+          } else {
+            in = In::kLiteral;
+          }
+        }
+        break;
+      case In::kComment: break;
+      case In::kBasic:
+        if (c == '\\') ++i;  // an escape: the next character is not the end
+        else if (c == '"') in = In::kCode;
+        break;
+      case In::kLiteral:
+        if (c == '\'') in = In::kCode;
+        break;
+      case In::kMlBasic:
+        if (c == '\\') {
+          ++i;
+          if (i < t.size() && t[i] == '\n') ++line;
+        } else if (t.compare(i, 3, "\"\"\"") == 0) {
+          in = In::kCode;
+          i += 2;
+        }
+        break;
+      case In::kMlLiteral:
+        if (t.compare(i, 3, "\'\'\'") == 0) {
+          in = In::kCode;
+          i += 2;
+        }
+        break;
+    }
+  }
+}
+
+}  // namespace
+
 toml::table ParseToml(const std::string& toml_text, const std::string& source) {
+  RejectNonAsciiOutsideStrings(toml_text, source);
   try {
     return toml::parse(toml_text, source);
   } catch (const toml::parse_error& e) {
@@ -252,15 +329,7 @@ toml::table ParseToml(const std::string& toml_text, const std::string& source) {
 }
 
 std::string ReadProblemText(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw InputError(path, 0, "", "is a directory, not a problem file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "", "cannot open problem file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw InputError(path, 0, "", "cannot read problem file");
-  return text.str();
+  return ReadInputFile(path, "problem file", kMaxProblemFileBytes);
 }
 
 // --- sections ---------------------------------------------------------------------------------
@@ -275,6 +344,13 @@ std::optional<std::array<double, 2>> ReadF(const Section& s) {
   const auto F = s.Pair("F");
   // F+ = F^T/(F^T F) (SPEC 1) needs F != 0.
   if (F && (*F)[0] == 0.0 && (*F)[1] == 0.0) s.Fail("F", "must not be [0, 0]");
+  if (F) {
+    const double ftf = (*F)[0] * (*F)[0] + (*F)[1] * (*F)[1];
+    if (!(ftf > 0.0) || !std::isfinite(ftf) || !std::isfinite((*F)[0] / ftf) ||
+        !std::isfinite((*F)[1] / ftf))
+      s.Fail("F", "F^T F = " + Show(ftf) + " under- or overflows: F+ = F^T/(F^T F) is not a "
+                  "finite number (got [" + Show((*F)[0]) + ", " + Show((*F)[1]) + "])");
+  }
   return F;
 }
 
@@ -315,10 +391,17 @@ void ReadSimulation(const Section& s, SimulationOptions& o) {
     // Simpson's rule pairs the intervals (SPEC 3).
     if (*w < 2) s.Fail("window", "must be >= 2 (got " + std::to_string(*w) + ")");
     if (*w % 2 != 0) s.Fail("window", "must be even (got " + std::to_string(*w) + ", odd)");
-    if (*w > std::numeric_limits<int>::max())
-      s.Fail("window", "must be <= " + std::to_string(std::numeric_limits<int>::max()));
+    if (*w > kMaxWindow)
+      s.Fail("window", "must be <= " + std::to_string(kMaxWindow) + " intervals (got " +
+                           std::to_string(*w) + ")");
     o.window = static_cast<int>(*w);
   }
+  // A window longer than the horizon never fills: the rule would be plain simpson.
+  if (o.quadrature == Quadrature::kSimpsonWindow && o.window > o.Steps() - 1)
+    s.Fail("window", "the window of " + std::to_string(o.window) +
+                         " intervals is longer than the horizon (N - 1 = " +
+                         std::to_string(o.Steps() - 1) + " intervals of T = " + Show(o.T) +
+                         ", h = " + Show(o.h) + ")");
   if (const auto sw =
           s.Choice<SwitchFunction>("switch", SwitchFunctionFromString, SwitchFunctionNames()))
     o.switch_function = *sw;

@@ -19,18 +19,23 @@
 #include "dobtc/disturbance.hpp"
 #include "dobtc/gains.hpp"
 #include "dobtc/model.hpp"
+#include "dobtc/quadrature.hpp"
 #include "dobtc/problem.hpp"
 #include "dobtc/reference.hpp"
 #include "dobtc/simulation.hpp"
 
 namespace dobtc::internal {
 
-/// `count` above this is taken for a typo: a million rollouts of the default loop is already
-/// hours of work, and the expanded scenarios are held in memory.
+/// `count` above this, in one [[scenario]] block or summed over all of them, is taken for a
+/// typo: a million rollouts of the default loop is already hours of work per evaluation, and
+/// the scenarios are expanded (held in memory) at parse time, so the total is checked before.
 constexpr std::int64_t kMaxScenarioCount = 1'000'000;
-/// N = round(T/h) above this is taken for a typo (and keeps std::lround far from overflow):
-/// 1e9 samples is about an hour per rollout at the kernel's speed.
-constexpr double kMaxSteps = 1e9;
+/// The bound on N = T/h (simulation.hpp says what sets it).
+constexpr double kMaxSteps = kMaxRolloutSteps;
+/// The simpson-window ring's bound (quadrature.hpp says what sets it).
+constexpr std::int64_t kMaxWindow = kMaxWindowIntervals;
+/// A problem file is a few kilobytes; more than this is not one (and /dev/zero never ends).
+constexpr std::uintmax_t kMaxProblemFileBytes = 4u << 20;
 
 /// A number as messages show it: enough digits to tell 1e-4 from 1.0001e-4.
 std::string Show(double x);

@@ -451,8 +451,11 @@ AnyProblem ParseAnyProblem(const std::string& toml_text, const std::string& sour
   return ParseProblem(toml_text, source);
 }
 
-AnyProblem LoadAnyProblem(const std::string& path) {
-  return ParseAnyProblem(internal::ReadProblemText(path), path);
+AnyProblem LoadAnyProblem(const std::string& path, std::string* text) {
+  std::string content = internal::ReadProblemText(path);
+  AnyProblem p = ParseAnyProblem(content, path);
+  if (text) *text = std::move(content);
+  return p;
 }
 
 }  // namespace dobtc

@@ -108,11 +108,15 @@ struct RolloutResiduals {
     *evaluations += S;
     GainsT<T> g;
     ThetaToGains(theta, q, reparam, &g);
+    // The rings are allocated before the parallel region (an exception inside it would end
+    // the process).
+    std::vector<std::vector<T>> rings(static_cast<std::size_t>(S));
+    for (auto& ring : rings) ring.resize(static_cast<std::size_t>(q) * setup->sim.Rule().RingSize());
     std::vector<char> finite(static_cast<std::size_t>(S), 1);
 #pragma omp parallel for schedule(dynamic, 1) num_threads(std::max(1, std::min(threads, S)))
     for (int s = 0; s < S; ++s) {
       const Scenario& sc = scenarios[static_cast<std::size_t>(s)];
-      std::vector<T> ring(static_cast<std::size_t>(q * setup->sim.Rule().RingSize()));
+      std::vector<T>& ring = rings[static_cast<std::size_t>(s)];
       ResidualSink<T> sink{residuals + static_cast<long>(s) * n_res, stride, sc.w_track,
                            sc.w_est, setup->sim.h};
       RunClosedLoop(*setup, g, q, sc.dist, ring.empty() ? nullptr : ring.data(), sink);

@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <utility>
 
 #include "dobtc/batch.hpp"
 #include "dobtc/disturbance.hpp"
 #include "dobtc/errors.hpp"
+#include "dobtc/evaluation_journal.hpp"
 #include "tune_context.hpp"
 
 namespace dobtc {
@@ -115,6 +117,11 @@ std::optional<Algorithm> AlgorithmFromString(std::string_view s) {
     if (n.name == s) return n.algorithm;
   return std::nullopt;
 }
+std::string AlgorithmNames() {
+  std::string out;
+  for (const auto& n : kAlgorithms) out += (out.empty() ? "" : ", ") + std::string(n.name);
+  return out;
+}
 std::string AlgorithmHelp() {
   std::string out;
   for (const auto& n : kAlgorithms)
@@ -132,9 +139,22 @@ void TuneContext::Count(long n, const Evaluation& e) {
     while (e.cost < cur && !best_live_.compare_exchange_weak(cur, e.cost)) {
     }
   }
-  if (!options_.progress) return;
+  if (!options_.progress && !options_.on_evaluation) return;
   std::lock_guard<std::mutex> lock(mu_);
   const double t = Elapsed();
+  if (options_.on_evaluation) {
+    HistoryRow r;
+    r.evaluation = ++evaluated_;
+    r.elapsed = t;
+    r.stage = stage_;
+    r.cost = e.cost;
+    r.feasible = e.feasible;
+    r.max_violation = e.max_violation;
+    r.best_feasible = best_live_.load();
+    r.design = e.design;
+    options_.on_evaluation(r);
+  }
+  if (!options_.progress) return;
   if (t - last_report_ < 0.25 && used_.load() < options_.budget) return;
   last_report_ = t;
   options_.progress(TuneProgress{used_.load(), options_.budget, t, best_live_.load(), stage_});
@@ -192,24 +212,37 @@ void RunRandomStage(TuneContext& ctx, long max_evals, std::uint64_t seed, Trace&
 
 }  // namespace internal
 
-TuneSummary Tune(const Problem& problem, const TuneOptions& options) {
-  if (options.budget < 1) throw InputError("--budget", 0, "", "must be >= 1");
+void CheckTuneInputs(const Problem& problem, const TuneOptions& options) {
+  if (options.budget < 1) throw InputError("", 0, "budget", "must be >= 1 evaluation");
   const SearchSpace01 space(problem.search, problem.baseline);
   if (space.Dimension() == 0)
     throw InputError(problem.path, 0, "[search]",
                      "nothing to search: give at least one gain a [lo, hi] box");
+  if (options.algorithm == Algorithm::kCeres && problem.sim.switch_function == SwitchFunction::kSgn)
+    throw InputError(problem.path, 0, "[simulation] switch",
+                     "the ceres algorithm needs smooth switching (sat or tanh), not sgn");
+}
+
+TuneSummary Tune(const Problem& problem, const TuneOptions& options) {
+  CheckTuneInputs(problem, options);
+  const SearchSpace01 space(problem.search, problem.baseline);
   const ObjectiveEvaluator evaluator(problem, options.threads);
   return TuneDesign(evaluator, space, options, &evaluator);
 }
 
-TuneSummary TuneDesign(const PointEvaluator& evaluator, const SearchSpace01& space,
+TuneSummary TuneDesign(const PointEvaluator& inner, const SearchSpace01& space,
                        const TuneOptions& options, const ObjectiveEvaluator* channel) {
-  if (options.budget < 1) throw InputError("--budget", 0, "", "must be >= 1");
+  if (options.budget < 1) throw InputError("", 0, "budget", "must be >= 1 evaluation");
   if (space.Dimension() == 0)
     throw InputError("", 0, "[search]", "nothing to search: give at least one gain a [lo, hi] box");
   for (const Design& d : options.warm_start)
     if (d.size() != static_cast<std::size_t>(space.Channels()))
       throw std::invalid_argument("warm-start design has the wrong number of channels");
+  // With a journal, recorded designs are answered from it and new ones appended (tune --resume).
+  std::optional<JournalingEvaluator> journaled;
+  if (options.journal) journaled.emplace(inner, *options.journal);
+  const PointEvaluator& evaluator =
+      journaled ? static_cast<const PointEvaluator&>(*journaled) : inner;
   internal::TuneContext ctx(evaluator, space, options, channel);
   TuneSummary out;
   out.algorithm = std::string(ToString(options.algorithm));
@@ -370,13 +403,28 @@ TuneSummary TuneDesign(const PointEvaluator& evaluator, const SearchSpace01& spa
   }
 
   out.best = ctx.Incumbent();
+  if (journaled && journaled->Replayed() > 0 && out.best.metrics.empty()) {
+    // Replayed from the journal (which keeps what the optimisers read, not the per-scenario
+    // metrics): simulated again for the report. Deterministic, so the same cost to the bit.
+    const Evaluation full = inner.EvaluateMany({out.best.design}).front();
+    if (!(full.cost == out.best.cost || (std::isnan(full.cost) && std::isnan(out.best.cost))) ||
+        full.feasible != out.best.feasible)
+      throw std::logic_error("journal replay: the best point's recorded cost " +
+                             std::to_string(out.best.cost) + " differs from its simulation " +
+                             std::to_string(full.cost));
+    out.best.metrics = full.metrics;
+  }
+  if (journaled) {
+    out.replayed = journaled->Replayed();
+    out.simulated = journaled->Simulated();
+  }
   out.found_feasible = out.best.feasible;
   out.history = std::move(ctx.History());
   out.evaluations = ctx.Used();  // budget units: autodiff rollouts are charged too
   out.wall_time = ctx.Elapsed();
   out.interrupted = ctx.Interrupted();
   if (options.stop && options.stop->load())
-    out.termination = "interrupted (Ctrl-C): best point so far";
+    out.termination = "interrupted (stop requested): best point so far";
   else if (out.interrupted)
     out.termination = "time limit reached: best point so far";
   else

@@ -61,6 +61,12 @@ void ValidateVehicleInputs(const VehicleSetup& setup, const VehicleParameters& p
 VehicleMetrics SimulateVehicle(const VehicleSetup& setup, const VehicleParameters& plant,
                                const VehicleGains& gains, const VehicleScenario& scenario,
                                const VehicleRolloutOptions& options = {});
+/// The same rollout without validation or allocation, for callers that validated the inputs
+/// (ValidateVehicleInputs) and own the rings: VehicleRingSize(setup.sim, q) entries (null when
+/// that is 0). Never throws: the batch kernel calls it in parallel regions.
+VehicleMetrics SimulateVehicleInto(const VehicleSetup& setup, const VehicleParameters& plant,
+                                   const VehicleGains& gains, const VehicleScenario& scenario,
+                                   double* ring) noexcept;
 
 /// One rollout of a vehicle batch: indices into the plant, gain and scenario lists.
 struct VehicleLane {

@@ -87,7 +87,8 @@ std::array<DisturbanceCoefficients<double>, kVehicleChannels> CoefficientsOf(
     const VehicleScenario& scenario);
 
 /// Entries of T the simpson-window rings of the four observers need (0 for other rules).
-int VehicleRingSize(const SimulationOptions& sim, const std::array<int, kVehicleChannels>& q);
+std::size_t VehicleRingSize(const SimulationOptions& sim,
+                            const std::array<int, kVehicleChannels>& q);
 
 /// The plus-frame mixer (SPEC 10): U_phi = k (w4 - w2), U_theta = k (w3 - w1),
 /// U_psi = (b/l)(w1 - w2 + w3 - w4), U_h = k (w1 + w2 + w3 + w4); the result in channel order
@@ -185,10 +186,10 @@ class VehicleSystem {
     if constexpr (kLag)
       for (int i = 8; i < 12; ++i) x[i] = T(mc_.omega_hover);
     T* ring = ring_;
-    const int ring_size = rule_.RingSize();
+    const std::size_t ring_size = rule_.RingSize();
     for (int c = 0; c < kVehicleChannels; ++c) {
       observer_[c].Reset(mc_.channel[c], x[2 * c], x[2 * c + 1], q_[c], rule_, ring);
-      if (ring) ring += q_[c] * ring_size;
+      if (ring) ring += static_cast<std::size_t>(q_[c]) * ring_size;
     }
     omega_r_last_ = T(0.0);
     return x;

@@ -29,7 +29,13 @@ nlohmann::ordered_json CriteriaToJson(const std::vector<Criterion>& criteria);
 /// Throws dobtc::InputError on a missing or mistyped key or an unknown key.
 Gains GainsFromJson(const nlohmann::json& j, const std::string& where,
                     const std::string& key_prefix = "");
-/// Reads a JSON file (throws InputError naming the file; `what` = "gains file", ...).
+/// Parses JSON text strictly: duplicate keys, numbers out of double range and syntax errors are
+/// InputErrors naming `source`.
+nlohmann::json ParseJsonStrict(const std::string& text, const std::string& source);
+/// Parses gains JSON text (ParseJsonStrict, then GainsFromJson).
+Gains ParseGainsJson(const std::string& text, const std::string& source);
+/// Reads a JSON file of at most 16 MiB, strictly (throws InputError naming the file; `what` =
+/// "gains file", ...; a directory, a FIFO that never ends or /dev/zero are errors, not hangs).
 nlohmann::json LoadJsonFile(const std::string& path, const char* what);
 /// Reads a gains JSON file (throws InputError naming the file).
 Gains LoadGainsFile(const std::string& path);

@@ -127,7 +127,8 @@ VehicleProblem ParseVehicleProblem(const std::string& toml_text, const std::stri
 
 /// A problem file of either kind: a vehicle problem is one with a [vehicle] table.
 using AnyProblem = std::variant<Problem, VehicleProblem>;
-AnyProblem LoadAnyProblem(const std::string& path);
+/// `text`, if given, receives the file's content (tune fingerprints it for its journal).
+AnyProblem LoadAnyProblem(const std::string& path, std::string* text = nullptr);
 AnyProblem ParseAnyProblem(const std::string& toml_text, const std::string& source);
 
 }  // namespace dobtc

@@ -40,6 +40,8 @@ enum class Algorithm {
 };
 std::string_view ToString(Algorithm a);
 std::optional<Algorithm> AlgorithmFromString(std::string_view s);
+/// The names, comma-separated, for one-line messages.
+std::string AlgorithmNames();
 /// Every name with a one-line description, for --help.
 std::string AlgorithmHelp();
 
@@ -51,19 +53,7 @@ struct TuneProgress {
   std::string stage;
 };
 
-struct TuneOptions {
-  Algorithm algorithm = Algorithm::kPipeline;
-  long budget = 3000;          ///< objective evaluations (each simulates every scenario)
-  double time_limit = 0;       ///< [s]; 0 = none
-  std::uint64_t seed = 1;
-  int threads = 2;
-  std::function<void(const TuneProgress&)> progress;  ///< called now and then (any thread)
-  const std::atomic<bool>* stop = nullptr;            ///< set to stop early (Ctrl-C)
-  /// Designs evaluated first (after the baseline, in one batch, counted against the budget):
-  /// the global stage may start from the best of them and they are candidates for the local
-  /// stage's starts like every other point of the history. Each must have the space's channels.
-  std::vector<Design> warm_start;
-};
+class EvaluationJournal;
 
 /// One evaluated point, for history.csv.
 struct HistoryRow {
@@ -75,6 +65,25 @@ struct HistoryRow {
   double max_violation = 0;
   double best_feasible = 0;  ///< best feasible cost up to and including this row
   Design design;
+};
+
+struct TuneOptions {
+  Algorithm algorithm = Algorithm::kPipeline;
+  long budget = 3000;          ///< objective evaluations (each simulates every scenario)
+  double time_limit = 0;       ///< [s]; 0 = none
+  std::uint64_t seed = 1;
+  int threads = 2;
+  std::function<void(const TuneProgress&)> progress;  ///< called now and then (any thread)
+  const std::atomic<bool>* stop = nullptr;            ///< set to stop early (Ctrl-C)
+  /// If set, every evaluation is appended to it and its recorded evaluations are replayed
+  /// instead of simulated (evaluation_journal.hpp: `tune --resume`).
+  EvaluationJournal* journal = nullptr;
+  /// Called once per evaluated point, in evaluation order, serialised (the live history.csv).
+  std::function<void(const HistoryRow&)> on_evaluation;
+  /// Designs evaluated first (after the baseline, in one batch, counted against the budget):
+  /// the global stage may start from the best of them and they are candidates for the local
+  /// stage's starts like every other point of the history. Each must have the space's channels.
+  std::vector<Design> warm_start;
 };
 
 struct TuneSummary {
@@ -89,7 +98,14 @@ struct TuneSummary {
   std::string termination;     ///< why it stopped, in words
   std::vector<std::string> stages;  ///< what ran, with a result each ("ceres: kept", ...)
   std::vector<HistoryRow> history;
+  long replayed = 0;   ///< evaluations answered from the journal (--resume)
+  long simulated = 0;  ///< evaluations simulated (with a journal)
 };
+
+/// Throws the InputErrors Tune would throw before searching (nothing to search; the ceres
+/// algorithm with sgn switching; a budget < 1), so that a caller can check before it prepares
+/// outputs.
+void CheckTuneInputs(const Problem& problem, const TuneOptions& options);
 
 /// Runs the search of a channel problem (its [search] boxes, its objective). Throws
 /// InputError if the problem has nothing to search.

@@ -1,0 +1,105 @@
+#include "search_run.hpp"
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+
+#include "dobtc/errors.hpp"
+
+namespace dobtc::cli {
+namespace {
+
+std::atomic<bool> g_stop{false};
+std::atomic<int> g_signal{0};
+constexpr int kStopSignals[] = {SIGINT, SIGTERM, SIGHUP};
+
+extern "C" void OnStopSignal(int sig) {
+  g_stop.store(true);
+  g_signal.store(sig);
+  std::signal(sig, SIG_DFL);  // a second one of the same kind ends the process at once
+}
+
+}  // namespace
+
+StopSignals::StopSignals() {
+  for (int sig : kStopSignals) std::signal(sig, OnStopSignal);
+}
+StopSignals::~StopSignals() {
+  for (int sig : kStopSignals) std::signal(sig, SIG_DFL);
+}
+const std::atomic<bool>* StopSignals::Flag() { return &g_stop; }
+std::string StopSignals::Received() {
+  switch (g_signal.load()) {
+    case SIGINT: return "SIGINT (Ctrl-C)";
+    case SIGTERM: return "SIGTERM";
+    case SIGHUP: return "SIGHUP";
+    default: return "";
+  }
+}
+
+ProgressLine::ProgressLine(bool quiet) : quiet_(quiet), tty_(::isatty(STDERR_FILENO) != 0) {}
+ProgressLine::~ProgressLine() {
+  if (shown_ && tty_) std::fprintf(stderr, "\n");
+}
+void ProgressLine::Show(const std::string& text, double elapsed) {
+  if (quiet_) return;
+  if (tty_) {
+    std::fprintf(stderr, "\r%s", text.c_str());
+    shown_ = true;
+  } else if (elapsed - last_line_ >= 5.0) {
+    std::fprintf(stderr, "%s\n", text.c_str());
+    last_line_ = elapsed;
+  }
+}
+
+std::string TuneProgressText(const char* command, const TuneProgress& p) {
+  const double eta = p.evaluations > 0 && p.budget > p.evaluations
+                         ? p.elapsed * static_cast<double>(p.budget - p.evaluations) /
+                               static_cast<double>(p.evaluations)
+                         : 0.0;
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                "%s %-10s %6ld/%ld evals  best feasible %-12.6g  %6.1f s  ETA %5.0f s", command,
+                p.stage.c_str(), p.evaluations, p.budget, p.best_cost, p.elapsed, eta);
+  return buf;
+}
+
+std::uint64_t ParseInteger(const std::string& text, const std::string& option, std::uint64_t lo,
+                           std::uint64_t hi) {
+  const std::string range = "must be an integer in " + std::to_string(lo) + ".." +
+                            std::to_string(hi) + " (got '" + text + "')";
+  if (text.empty() || text.size() > 20 || text.find_first_not_of("0123456789") != std::string::npos)
+    throw InputError(option, 0, "", range);
+  errno = 0;
+  char* end = nullptr;
+  const unsigned long long v = std::strtoull(text.c_str(), &end, 10);
+  if (errno == ERANGE || *end != '\0' || v < lo || v > hi) throw InputError(option, 0, "", range);
+  return v;
+}
+
+std::string SafeDirectoryName(const std::string& name) {
+  std::string out;
+  for (const char c : name.substr(0, 100)) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                    c == '.' || c == '-' || c == '_';
+    out += ok ? c : '_';
+  }
+  if (out.empty() || out[0] == '.') out = "_" + out;
+  return out;
+}
+
+std::string Fingerprint(const std::string& text) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (const char c : text) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 1099511628211ull;
+  }
+  char buf[24];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+}  // namespace dobtc::cli

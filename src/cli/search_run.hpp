@@ -1,0 +1,99 @@
+#pragma once
+// What the commands that search share (tune on channel and vehicle problems, pareto): stopping
+// cleanly on SIGINT / SIGTERM / SIGHUP, the progress line, the integer options checked whole,
+// the default output directory's name. And the tune command's per-kind part (TuneJob): the
+// flow around it (--resume, the output set, the journal, the live history) is written once in
+// tune_command.cpp for channel and vehicle problems alike.
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "dobtc/problem.hpp"
+#include "dobtc/tuner.hpp"
+#include "dobtc/vehicle_problem.hpp"
+
+namespace dobtc::cli {
+
+/// While an instance lives, SIGINT (Ctrl-C), SIGTERM (kill, timeout, schedulers) and SIGHUP (a
+/// closed terminal) set Flag() instead of ending the process, so the search stops cleanly and
+/// writes its best point; a second signal of the same kind ends the process at once (its
+/// default action). The default actions are restored when it goes.
+class StopSignals {
+ public:
+  StopSignals();
+  ~StopSignals();
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+  /// The stop flag (TuneOptions::stop).
+  static const std::atomic<bool>* Flag();
+  /// "SIGINT (Ctrl-C)", "SIGTERM", "SIGHUP", or "" while none arrived.
+  static std::string Received();
+};
+
+/// The progress line on stderr: rewritten in place (\r) on a terminal, a new line every 5 s
+/// otherwise (a log file); nothing if quiet. The destructor ends a terminal's line.
+class ProgressLine {
+ public:
+  explicit ProgressLine(bool quiet);
+  ~ProgressLine();
+  ProgressLine(const ProgressLine&) = delete;
+  ProgressLine& operator=(const ProgressLine&) = delete;
+  void Show(const std::string& text, double elapsed);
+
+ private:
+  bool quiet_, tty_;
+  bool shown_ = false;
+  double last_line_ = -10.0;
+};
+
+/// "tune isres   1200/3000 evals  best feasible 0.53  12.0 s  ETA 18 s".
+std::string TuneProgressText(const char* command, const TuneProgress& p);
+
+/// A whole decimal integer in [lo, hi], or an InputError naming `option` ("--budget").
+std::uint64_t ParseInteger(const std::string& text, const std::string& option, std::uint64_t lo,
+                           std::uint64_t hi);
+
+/// A problem name as a directory name: letters, digits, '.', '-', '_' kept, anything else (a
+/// '/', "..", a control character) replaced by '_', never starting with '.', at most 100
+/// characters: `name = "../../x"` must not write outside runs/.
+std::string SafeDirectoryName(const std::string& name);
+
+/// FNV-1a (64 bit, hex) of a problem file's text: a journal belongs to this exact text.
+std::string Fingerprint(const std::string& text);
+
+/// One kind of tune problem (a channel problem, a vehicle problem): what the tune command's
+/// flow asks of it. Constructing one checks everything that can be checked before a search
+/// (InputError), so that a bad input never costs an output directory or a minute of search.
+class TuneJob {
+ public:
+  virtual ~TuneJob() = default;
+  /// The problem's name (the default output directory runs/<name>).
+  virtual std::string Name() const = 0;
+  /// What the journal header records besides the problem and the options (to resume with).
+  virtual nlohmann::json JournalHeader() const { return nlohmann::json::object(); }
+  virtual TuneSummary Run(const TuneOptions& options) const = 0;
+  /// history.csv: its header line and one line per row (both end in '\n').
+  virtual std::string HistoryHeader() const = 0;
+  virtual std::string HistoryLine(const HistoryRow& row) const = 0;
+  /// Adds the kind's keys to summary.json (which holds the common ones).
+  virtual void Describe(const TuneSummary& s, nlohmann::ordered_json& summary) const = 0;
+  /// gains.json: exactly the --gains form of the kind.
+  virtual std::string GainsJson(const Design& design) const = 0;
+  /// The first line of the report on stdout, then the tuned gains' lines.
+  virtual std::string Headline(const TuneSummary& s) const = 0;
+  virtual std::string TunedLines(const TuneSummary& s) const = 0;
+};
+
+/// The channel kind (tune_command.cpp) and the vehicle kind (vehicle_tune_command.cpp;
+/// `gains_from` as tune --gains-from).
+std::unique_ptr<TuneJob> MakeChannelTuneJob(Problem problem, const TuneOptions& options);
+std::unique_ptr<TuneJob> MakeVehicleTuneJob(VehicleProblem problem,
+                                            const std::vector<std::string>& gains_from,
+                                            const TuneOptions& options);
+
+}  // namespace dobtc::cli
