@@ -19,6 +19,7 @@ set(DOBTC_TEST_SOURCES
   vehicle_reference_test.cpp
   vehicle_stability_test.cpp
   vehicle_tune_test.cpp
+  vehicle_pareto_test.cpp
   vehicle_cli_test.cpp
   input_file_test.cpp
   atomic_file_test.cpp

@@ -1,82 +1,177 @@
-// dobtc pareto PROBLEM [--metric tv_per_s|effort|u_max|rotor_sat_frac] [--points N]
-//                      [--budget B] [--seed S] [--threads T] [--switch LIST] [--out DIR]
-// (issue 12; the method in pareto.hpp)
+// dobtc pareto PROBLEM [--metric tv_per_s|effort|u_max|rotor_sat_frac|<ch>.<metric>]
+//                      [--points N] [--budget B] [--seed S] [--threads T] [--switch LIST]
+//                      [--out DIR]
+// (issue 12; the method in pareto.hpp). Channel and vehicle problems (SPEC 8, SPEC 10): the
+// kind's FrontKind builds the evaluator, the space and the metric, and owns the gains forms.
 
 #include <CLI/CLI.hpp>
-#include <unistd.h>
 
-#include <atomic>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <sstream>
+#include <variant>
 
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "search_run.hpp"
+#include "dobtc/atomic_file.hpp"
 #include "dobtc/enums.hpp"
 #include "dobtc/errors.hpp"
 #include "dobtc/json_io.hpp"
 #include "dobtc/pareto.hpp"
 #include "dobtc/problem.hpp"
 #include "dobtc/report.hpp"
+#include "dobtc/vehicle_json.hpp"
+#include "dobtc/vehicle_objective.hpp"
+#include "dobtc/vehicle_problem.hpp"
 
 namespace dobtc::cli {
 namespace {
 
-std::atomic<bool> g_stop{false};
-
-extern "C" void OnParetoInterrupt(int) {
-  g_stop.store(true);
-  std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C ends the process at once
-}
-
 struct ParetoArgs {
   std::string problem, metric = "tv_per_s", out, switches;
   int points = 8;
-  long budget = 3000;
-  std::uint64_t seed = 1;
+  std::string budget = "3000", seed = "1";
   int threads = 2;
   bool quiet = false;
 };
 
+std::string Num(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
 std::string GammaText(const Gains& g) {
   std::string s;
-  char b[32];
-  for (double x : g.Gamma) {
-    std::snprintf(b, sizeof b, "%s%.10g", s.empty() ? "" : " ", x);
-    s += b;
-  }
+  for (double x : g.Gamma) s += (s.empty() ? "" : " ") + Num(x);
   return s;
 }
 
-nlohmann::ordered_json PointJson(double objective, double metric, const Gains& g) {
-  nlohmann::ordered_json j;
-  j["objective"] = JsonNumber(objective);
-  j["metric"] = JsonNumber(metric);
-  j["gains"] = GainsToOrderedJson(g);
-  return j;
+std::string GainsCsv(const Gains& g) {
+  return Num(g.delta1) + "," + Num(g.delta2) + "," + Num(g.K) + "," + Num(g.L) + "," + GammaText(g);
 }
 
-/// front.csv: point, objective, metric, each SPEC 6 metric aggregated like the objective, gains.
-std::string FrontCsv(const ParetoSummary& s) {
-  std::string out = "point,objective," + s.metric;
-  for (const MetricInfo& m : kMetrics)
-    if (m.spec6) out += "," + std::string(m.name);
-  out += ",delta1,delta2,K,L,Gamma\n";
-  char buf[64];
-  auto num = [&](double v) {
-    std::snprintf(buf, sizeof buf, "%.10g", v);
-    return std::string(buf);
-  };
-  auto row = [&](const std::string& label, double objective, double metric, const Evaluation& e) {
-    out += label + "," + num(objective) + "," + num(metric);
+/// One kind of problem for the ladder: a channel problem or a vehicle problem.
+class FrontKind {
+ public:
+  virtual ~FrontKind() = default;
+  virtual std::string Name() const = 0;
+  virtual std::string Path() const = 0;
+  virtual SwitchFunction Switch() const = 0;
+  /// The ladder with switching function `sw`.
+  virtual ParetoSummary Run(SwitchFunction sw, const ParetoOptions& o) const = 0;
+  /// The --gains form of a design.
+  virtual nlohmann::ordered_json GainsJson(const Design& d) const = 0;
+  /// front.csv's columns after objective and metric: component metrics, then gains.
+  virtual std::string CsvHeader() const = 0;
+  virtual std::string CsvColumns(const Evaluation& e, Aggregate aggregate) const = 0;
+};
+
+class ChannelFront : public FrontKind {
+ public:
+  ChannelFront(Problem p, const std::string& metric) : p_(std::move(p)) {
+    CheckParetoMetric(metric);
+    const SearchSpace01 space(p_.search, p_.baseline);
+    if (space.Dimension() == 0)
+      throw InputError(p_.path, 0, "[search]",
+                       "nothing to search: give at least one gain a [lo, hi] box");
+  }
+  std::string Name() const override { return p_.name; }
+  std::string Path() const override { return p_.path; }
+  SwitchFunction Switch() const override { return p_.sim.switch_function; }
+  ParetoSummary Run(SwitchFunction sw, const ParetoOptions& o) const override {
+    Problem p = p_;
+    p.sim.switch_function = sw;
+    return Pareto(p, o);
+  }
+  nlohmann::ordered_json GainsJson(const Design& d) const override {
+    return GainsToOrderedJson(d.front());
+  }
+  std::string CsvHeader() const override {
+    std::string out;
     for (const MetricInfo& m : kMetrics)
-      if (m.spec6) out += "," + num(AggregateMetric(e, m.id, s.aggregate));
-    const Gains& g = e.design.front();  // a channel problem: one entry
-    out += "," + num(g.delta1) + "," + num(g.delta2) + "," + num(g.K) + "," + num(g.L) + "," +
-           GammaText(g) + "\n";
+      if (m.spec6) out += "," + std::string(m.name);
+    return out + ",delta1,delta2,K,L,Gamma";
+  }
+  std::string CsvColumns(const Evaluation& e, Aggregate aggregate) const override {
+    std::string out;
+    for (const MetricInfo& m : kMetrics)
+      if (m.spec6) out += "," + Num(AggregateMetric(e, m.id, aggregate));
+    return out + "," + GainsCsv(e.design.front());
+  }
+
+ private:
+  Problem p_;
+};
+
+class VehicleFront : public FrontKind {
+ public:
+  VehicleFront(VehicleProblem p, const std::string& metric, int threads)
+      : p_(std::move(p)), metric_(metric), threads_(threads) {
+    CheckVehicleParetoMetric(metric);
+    if (VehicleSearchSpace(p_, p_.baseline).Dimension() == 0)
+      throw InputError(p_.path, 0, "[vehicle.<channel>.search]",
+                       "nothing to search: give at least one channel's gain a [lo, hi] box");
+  }
+  std::string Name() const override { return p_.name; }
+  std::string Path() const override { return p_.path; }
+  SwitchFunction Switch() const override { return p_.setup.sim.switch_function; }
+  ParetoSummary Run(SwitchFunction sw, const ParetoOptions& o) const override {
+    VehicleProblem p = p_;
+    p.setup.sim.switch_function = sw;
+    const VehicleObjectiveEvaluator evaluator(p, p.baseline, threads_);
+    const SearchSpace01 space = VehicleSearchSpace(p, p.baseline);
+    return Pareto(evaluator, space, VehicleParetoMetric(evaluator, metric_),
+                  p.objective.aggregate, o, nullptr);
+  }
+  nlohmann::ordered_json GainsJson(const Design& d) const override {
+    return VehicleGainsToJson(ToVehicleGains(d));
+  }
+  std::string CsvHeader() const override {
+    std::string out = ",rotor_sat_frac";
+    for (VehicleChannelName c : Channels())
+      for (const char* m : {"ITAE", "tv_per_s", "effort", "u_max"}) out += "," + c.name + "." + m;
+    for (VehicleChannelName c : Channels())
+      for (const char* k : {"delta1", "delta2", "K", "L", "Gamma"}) out += "," + c.name + "." + k;
+    return out;
+  }
+  std::string CsvColumns(const Evaluation& e, Aggregate aggregate) const override {
+    // The columns' own metrics (an evaluator-free ParetoMetric for the raw ones).
+    const ParetoMetric sat = VehicleRawMetric("rotor_sat_frac", aggregate);
+    std::string out = "," + Num(sat.value(e));
+    for (VehicleChannelName c : Channels())
+      for (const char* m : {"ITAE", "tv_per_s", "effort", "u_max"})
+        out += "," + Num(VehicleRawMetric(c.name + "." + m, aggregate).value(e));
+    for (const Gains& g : e.design) out += "," + GainsCsv(g);
+    return out;
+  }
+
+ private:
+  struct VehicleChannelName {
+    std::string name;
+  };
+  static std::vector<VehicleChannelName> Channels() {
+    std::vector<VehicleChannelName> v;
+    for (Channel c : kVehicleChannelOrder) v.push_back({std::string(ToString(c))});
+    return v;
+  }
+
+  VehicleProblem p_;
+  std::string metric_;
+  int threads_;
+};
+
+/// front.csv: point, objective, metric, the component metrics aggregated like the objective,
+/// the gains.
+std::string FrontCsv(const FrontKind& kind, const ParetoSummary& s) {
+  std::string out = "point,objective," + s.metric + kind.CsvHeader() + "\n";
+  auto row = [&](const std::string& label, double objective, double metric, const Evaluation& e) {
+    out += label + "," + Num(objective) + "," + Num(metric) + kind.CsvColumns(e, s.aggregate) +
+           "\n";
   };
   row("baseline", s.baseline.cost, s.baseline_metric, s.baseline);
   for (std::size_t i = 0; i < s.points.size(); ++i)
@@ -84,23 +179,32 @@ std::string FrontCsv(const ParetoSummary& s) {
   return out;
 }
 
+nlohmann::ordered_json PointJson(const FrontKind& kind, double objective, double metric,
+                                 const Design& d) {
+  nlohmann::ordered_json j;
+  j["objective"] = JsonNumber(objective);
+  j["metric"] = JsonNumber(metric);
+  j["gains"] = kind.GainsJson(d);
+  return j;
+}
+
 /// Writes front.json, front.csv and point-NN.json of one front into `dir`, each atomically.
-void WriteFront(const std::string& dir, const Problem& p, const ParetoSummary& s,
-                const ParetoArgs& a) {
+void WriteFront(const std::string& dir, const FrontKind& kind, SwitchFunction sw,
+                const ParetoSummary& s, const ParetoArgs& a, long budget, std::uint64_t seed) {
   nlohmann::ordered_json j;
   j["metric"] = s.metric;
-  j["problem"] = p.name;
-  j["problem_file"] = p.path;
-  j["switch"] = std::string(ToString(p.sim.switch_function));
+  j["problem"] = kind.Name();
+  j["problem_file"] = kind.Path();
+  j["switch"] = std::string(ToString(sw));
   j["aggregate"] = std::string(ToString(s.aggregate));
   j["objective_units"] = "tune's cost (the problem's [objective])";
-  nlohmann::ordered_json b = PointJson(s.baseline.cost, s.baseline_metric, s.baseline.design.front());
+  nlohmann::ordered_json b = PointJson(kind, s.baseline.cost, s.baseline_metric, s.baseline.design);
   b["feasible"] = s.baseline.feasible;
   b["placement"] = s.placement.text;
   j["baseline"] = b;
   j["points"] = nlohmann::ordered_json::array();
   for (const ParetoPoint& q : s.points) {
-    nlohmann::ordered_json pj = PointJson(q.objective, q.metric, q.evaluation.design.front());
+    nlohmann::ordered_json pj = PointJson(kind, q.objective, q.metric, q.evaluation.design);
     pj["rung"] = q.rung;
     j["points"].push_back(pj);
   }
@@ -115,20 +219,20 @@ void WriteFront(const std::string& dir, const Problem& p, const ParetoSummary& s
                           {"metric", JsonNumber(r.metric)},
                           {"fate", r.fate}});
   j["points_requested"] = a.points;
-  j["budget"] = a.budget;
+  j["budget"] = budget;
   j["evaluations"] = s.evaluations;
   j["verifications"] = s.verifications;
-  j["seed"] = a.seed;
+  j["seed"] = seed;
   j["threads"] = a.threads;
   j["wall_time_s"] = s.wall_time;
   j["interrupted"] = s.interrupted;
   j["termination"] = s.termination;
   WriteOutput(dir + "/front.json", j.dump(2) + "\n");
-  WriteOutput(dir + "/front.csv", FrontCsv(s));
+  WriteOutput(dir + "/front.csv", FrontCsv(kind, s));
   for (std::size_t i = 0; i < s.points.size(); ++i) {
     char name[48];
     std::snprintf(name, sizeof name, "/point-%02u.json", static_cast<unsigned>(i + 1) % 1000u);
-    WriteOutput(dir + name, GainsToOrderedJson(s.points[i].evaluation.design.front()).dump(2) + "\n");
+    WriteOutput(dir + name, kind.GainsJson(s.points[i].evaluation.design).dump(2) + "\n");
   }
 }
 
@@ -146,89 +250,98 @@ void PrintFront(const std::string& label, const ParetoSummary& s) {
   std::printf("  %s\n", s.placement.text.c_str());
 }
 
+std::vector<SwitchFunction> ParseSwitches(const std::string& list) {
+  std::vector<SwitchFunction> variants;
+  if (list.empty()) return variants;
+  std::stringstream in(list == "all" ? std::string("sgn,sat,tanh") : list);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    const auto sw = SwitchFunctionFromString(item);
+    if (!sw)
+      throw InputError("--switch", 0, "", "unknown switching function '" + item +
+                                              "'; a comma list of sgn, sat, tanh, or all");
+    for (SwitchFunction v : variants)
+      if (v == *sw) throw InputError("--switch", 0, "", "'" + item + "' given twice");
+    variants.push_back(*sw);
+  }
+  if (variants.empty()) throw InputError("--switch", 0, "", "empty list");
+  return variants;
+}
+
 int RunPareto(const ParetoArgs& a) {
-  CheckParetoMetric(a.metric);  // before the problem loads: a bad flag is bad whatever the file
+  // Every input and the output directory are checked before the first rung runs.
   if (a.points < 1 || a.points > kMaxParetoPoints)
     throw InputError("--points", 0, "", "must be 1.." + std::to_string(kMaxParetoPoints));
-  if (a.budget <= 0) throw InputError("--budget", 0, "", "must be > 0 (evaluations)");
-  std::vector<SwitchFunction> variants;
-  if (!a.switches.empty()) {
-    std::stringstream in(a.switches == "all" ? std::string("sgn,sat,tanh") : a.switches);
-    std::string item;
-    while (std::getline(in, item, ',')) {
-      const auto sw = SwitchFunctionFromString(item);
-      if (!sw)
-        throw InputError("--switch", 0, "", "unknown switching function '" + item +
-                                                "'; a comma list of sgn, sat, tanh, or all");
-      for (SwitchFunction v : variants)
-        if (v == *sw) throw InputError("--switch", 0, "", "'" + item + "' given twice");
-      variants.push_back(*sw);
-    }
-    if (variants.empty()) throw InputError("--switch", 0, "", "empty list");
-  }
-  const Problem problem = LoadProblem(a.problem);
-  const std::string out_dir = a.out.empty() ? "runs/" + problem.name + "-pareto" : a.out;
+  const long budget = static_cast<long>(ParseInteger(a.budget, "--budget", 1, 1'000'000'000));
+  const std::uint64_t seed =
+      ParseInteger(a.seed, "--seed", 0, std::numeric_limits<std::uint64_t>::max());
+  std::vector<SwitchFunction> variants = ParseSwitches(a.switches);
+  AnyProblem any = LoadAnyProblem(a.problem);
+  std::unique_ptr<FrontKind> kind;
+  if (auto* v = std::get_if<VehicleProblem>(&any))
+    kind = std::make_unique<VehicleFront>(std::move(*v), a.metric, a.threads);
+  else
+    kind = std::make_unique<ChannelFront>(std::get<Problem>(std::move(any)), a.metric);
+  const std::string out_dir =
+      a.out.empty() ? "runs/" + SafeDirectoryName(kind->Name()) + "-pareto" : a.out;
   const bool several = !variants.empty();
-  if (!several) variants.push_back(problem.sim.switch_function);
+  if (!several) variants.push_back(kind->Switch());
+  for (SwitchFunction sw : variants)
+    CheckOutputPath((several ? out_dir + "/" + std::string(ToString(sw)) : out_dir) + "/front.json",
+                    "--out");
 
-  const bool tty = ::isatty(STDERR_FILENO) != 0;
-  double last_line = -10.0;
-  std::signal(SIGINT, OnParetoInterrupt);
+  const StopSignals signals;
   std::vector<FrontSeries> series;
   bool all_feasible = true;
-  for (std::size_t v = 0; v < variants.size() && !g_stop.load(); ++v) {
-    Problem p = problem;
-    p.sim.switch_function = variants[v];
+  for (std::size_t v = 0; v < variants.size() && !StopSignals::Flag()->load(); ++v) {
     const std::string sw(ToString(variants[v]));
     ParetoOptions o;
     o.metric = a.metric;
     o.points = a.points;
-    o.budget = a.budget;
-    o.seed = a.seed;
+    o.budget = budget;
+    o.seed = seed;
     o.threads = a.threads;
-    o.stop = &g_stop;
-    if (!a.quiet)
-      o.progress = [&](const ParetoProgress& pr) {
-        const double eta = pr.evaluations > 0 && pr.budget > pr.evaluations
-                               ? pr.elapsed * static_cast<double>(pr.budget - pr.evaluations) /
-                                     static_cast<double>(pr.evaluations)
-                               : 0.0;
-        char buf[320];
-        std::snprintf(buf, sizeof buf,
-                      "pareto %s%srung %d/%d %-22s %-8s %6ld/%ld evals  best %-11.5g %6.1f s  ETA %5.0f s",
-                      several ? sw.c_str() : "", several ? " " : "", pr.rung, pr.rungs,
-                      pr.rung_name.c_str(), pr.tune.stage.c_str(), pr.evaluations, pr.budget,
-                      pr.tune.best_cost, pr.elapsed, eta);
-        if (tty) {
-          std::fprintf(stderr, "\r%s\033[K", buf);
-        } else if (pr.elapsed - last_line >= 5.0) {
-          std::fprintf(stderr, "%s\n", buf);
-          last_line = pr.elapsed;
-        }
-      };
-    last_line = -10.0;
-    const ParetoSummary s = Pareto(p, o);
-    if (!a.quiet && tty) std::fprintf(stderr, "\n");
+    o.stop = StopSignals::Flag();
+    ParetoSummary s;
+    {
+      ProgressLine line(a.quiet);
+      if (!a.quiet)
+        o.progress = [&](const ParetoProgress& pr) {
+          const double eta = pr.evaluations > 0 && pr.budget > pr.evaluations
+                                 ? pr.elapsed * static_cast<double>(pr.budget - pr.evaluations) /
+                                       static_cast<double>(pr.evaluations)
+                                 : 0.0;
+          char buf[320];
+          std::snprintf(buf, sizeof buf,
+                        "pareto %s%srung %d/%d %-22s %-8s %6ld/%ld evals  best %-11.5g %6.1f s  "
+                        "ETA %5.0f s\033[K",
+                        several ? sw.c_str() : "", several ? " " : "", pr.rung, pr.rungs,
+                        pr.rung_name.c_str(), pr.tune.stage.c_str(), pr.evaluations, pr.budget,
+                        pr.tune.best_cost, pr.elapsed, eta);
+          line.Show(buf, pr.elapsed);
+        };
+      s = kind->Run(variants[v], o);
+    }
     const std::string dir = several ? out_dir + "/" + sw : out_dir;
-    WriteFront(dir, p, s, a);
-    PrintFront(several ? p.name + " (" + sw + ")" : p.name, s);
+    WriteFront(dir, *kind, variants[v], s, a, budget, seed);
+    PrintFront(several ? kind->Name() + " (" + sw + ")" : kind->Name(), s);
     all_feasible = all_feasible && s.found_feasible;
     FrontSeries f;
-    f.label = several ? sw : p.name;
+    f.label = several ? sw : kind->Name();
     for (const ParetoPoint& q : s.points) f.points.emplace_back(q.metric, q.objective);
     f.baseline_metric = s.baseline_metric;
     f.baseline_objective = s.baseline.cost;
     f.baseline_feasible = s.baseline.feasible;
     series.push_back(std::move(f));
   }
-  std::signal(SIGINT, SIG_DFL);
   const std::string why =
-      PlotParetoFronts(out_dir, "front", problem.name + ": objective against " + a.metric,
+      PlotParetoFronts(out_dir, "front", kind->Name() + ": objective against " + a.metric,
                        a.metric, series);
   if (!why.empty()) std::fprintf(stderr, "dobtc pareto: warning: front.png not drawn: %s\n", why.c_str());
+  const std::string stopped = StopSignals::Received();
   std::printf("  wrote %s/%s{front.json,front.csv,point-NN.json}, %s/front.png%s\n",
               out_dir.c_str(), several ? "<switch>/" : "", out_dir.c_str(),
-              g_stop.load() ? " (interrupted: the rungs run so far)" : "");
+              stopped.empty() ? "" : (" (interrupted by " + stopped + ": the rungs run so far)").c_str());
   if (!all_feasible) {
     std::printf("  no feasible point found%s\n", several ? " for some switching function" : "");
     return 1;
@@ -244,7 +357,9 @@ Command AddParetoCommand(CLI::App& app) {
       "pareto",
       "The trade-off between PROBLEM's objective (tune's cost) and one metric aggregated over\n"
       "its scenarios like the objective (tv_per_s = chattering, effort, u_max), under tune's\n"
-      "constraints: the non-dominated points with their gains. Method: the epsilon-constraint\n"
+      "constraints: the non-dominated points with their gains. A vehicle problem (SPEC 10)\n"
+      "also takes rotor_sat_frac and <channel>.<metric> (e.g. roll.tv_per_s); there tv_per_s,\n"
+      "effort and u_max are summed over the four channels, each divided by its normaliser. Method: the epsilon-constraint\n"
       "ladder on the tune pipeline: the unconstrained optimum (rung 0, = `tune`), the smallest\n"
       "feasible metric, and limits metric <= eps spaced geometrically between them, each a tune\n"
       "run warm-started from its neighbour; the budget is split into N + 1 equal runs (N = 1:\n"
@@ -253,15 +368,19 @@ Command AddParetoCommand(CLI::App& app) {
       "Writes DIR/front.json, DIR/front.csv, DIR/point-NN.json (the --gains form) and\n"
       "DIR/front.png (gnuplot), atomically. With --switch, each switching function runs its own\n"
       "ladder with the whole budget (files in DIR/<switch>/); DIR/front.png shows every front.\n"
-      "Exit 0 ok, 1 no feasible point, 2 bad input. Ctrl-C stops and writes what was found.");
-  sub->add_option("problem", a->problem, "problem file (TOML, SPEC 8)")->required();
+      "Exit 0 ok, 1 no feasible point, 2 bad input. Ctrl-C, SIGTERM or SIGHUP stop it and\n"
+      "write what was found.");
+  sub->add_option("problem", a->problem, "problem file (TOML, SPEC 8 or SPEC 10)")
+      ->required()
+      ->check(NonEmptyPath);
   sub->add_option("--metric", a->metric,
-                  "the traded metric: tv_per_s, effort, u_max (rotor_sat_frac: vehicle problems)")
+                  "the traded metric: tv_per_s, effort, u_max (vehicle problems also\n"
+                  "rotor_sat_frac and <channel>.<metric>)")
       ->capture_default_str();
   sub->add_option("--points", a->points, "front points asked for (rungs)")->capture_default_str();
-  sub->add_option("--budget", a->budget, "objective evaluations over the whole ladder")
+  sub->add_option("--budget", a->budget, "objective evaluations over the whole ladder, 1..1e9")
       ->capture_default_str();
-  sub->add_option("--seed", a->seed, "random seed: the same seed gives the same front")
+  sub->add_option("--seed", a->seed, "random seed 0..2^64-1: the same seed gives the same front")
       ->capture_default_str();
   sub->add_option("--threads", a->threads, "OpenMP threads (results do not depend on it)")
       ->check(CLI::Range(1, 256))
@@ -269,7 +388,8 @@ Command AddParetoCommand(CLI::App& app) {
   sub->add_option("--switch", a->switches,
                   "run the ladder for each switching function: a comma list of sgn, sat, tanh, "
                   "or all (default: the problem's own)");
-  sub->add_option("--out", a->out, "output directory (default runs/<problem name>-pareto)");
+  sub->add_option("--out", a->out, "output directory (default runs/<problem name>-pareto)")
+      ->check(NonEmptyPath);
   sub->add_flag("--quiet", a->quiet, "no progress line on stderr");
   return {sub, [a] { return RunPareto(*a); }};
 }

@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "dobtc/errors.hpp"
+#include "dobtc/vehicle_objective.hpp"
 
 namespace dobtc {
 namespace {
@@ -84,18 +85,115 @@ double AggregateMetric(const Evaluation& e, MetricId metric, Aggregate aggregate
   return agg;
 }
 
+ParetoMetric ChannelParetoMetric(const std::string& name, Aggregate aggregate) {
+  CheckParetoMetric(name);
+  const MetricId id = *MetricFromString(name);
+  return {name, [id, aggregate](const Evaluation& e) { return AggregateMetric(e, id, aggregate); }};
+}
+
+namespace {
+
+/// Aggregates per-rollout values f(r) of a vehicle evaluation (metrics[4 r + c]) over its R
+/// rollouts; +inf if any rollout diverged or there are none.
+template <typename F>
+double OverRollouts(const Evaluation& e, Aggregate aggregate, F f) {
+  const std::size_t R = e.metrics.size() / kVehicleChannels;
+  if (R == 0) return kInf;
+  double agg = aggregate == Aggregate::kMax ? -kInf : 0.0;
+  for (std::size_t r = 0; r < R; ++r) {
+    for (std::size_t c = 0; c < kVehicleChannels; ++c)
+      if (e.metrics[kVehicleChannels * r + c].diverged) return kInf;
+    const double v = f(r);
+    agg = aggregate == Aggregate::kMax ? std::max(agg, v) : agg + v;
+  }
+  return aggregate == Aggregate::kMean ? agg / static_cast<double>(R) : agg;
+}
+
+/// A vehicle metric name taken apart: rotor_sat_frac, a summed channel metric, or one channel's.
+struct VehicleMetricName {
+  enum class Kind { kRotorSat, kSummed, kChannel } kind;
+  std::size_t channel = 0;
+  MetricId metric = MetricId::kITAE;
+};
+
+VehicleMetricName ParseVehicleMetric(const std::string& name) {
+  const std::string bad = "unknown metric '" + name +
+                          "' for a vehicle problem; one of rotor_sat_frac, tv_per_s, effort, "
+                          "u_max (summed over the channels, normalised) or <channel>.<metric> "
+                          "(e.g. roll.tv_per_s)";
+  if (name == "rotor_sat_frac") return {VehicleMetricName::Kind::kRotorSat};
+  const std::size_t dot = name.find('.');
+  if (dot == std::string::npos) {
+    if (name != "tv_per_s" && name != "effort" && name != "u_max")
+      throw InputError("--metric", 0, "", bad);
+    return {VehicleMetricName::Kind::kSummed, 0, *MetricFromString(name)};
+  }
+  const auto id = MetricFromString(name.substr(dot + 1));
+  for (std::size_t c = 0; c < kVehicleChannels; ++c)
+    if (id && name.substr(0, dot) == ToString(kVehicleChannelOrder[c]))
+      return {VehicleMetricName::Kind::kChannel, c, *id};
+  throw InputError("--metric", 0, "", bad);
+}
+
+}  // namespace
+
+void CheckVehicleParetoMetric(const std::string& name) { (void)ParseVehicleMetric(name); }
+
+ParetoMetric VehicleRawMetric(const std::string& name, Aggregate aggregate) {
+  const VehicleMetricName m = ParseVehicleMetric(name);
+  switch (m.kind) {
+    case VehicleMetricName::Kind::kRotorSat:
+      return {name, [aggregate](const Evaluation& e) {
+                if (e.rotor_sat_frac.size() * kVehicleChannels != e.metrics.size()) return kInf;
+                return OverRollouts(e, aggregate, [&e](std::size_t r) { return e.rotor_sat_frac[r]; });
+              }};
+    case VehicleMetricName::Kind::kChannel:
+      return {name, [aggregate, m](const Evaluation& e) {
+                return OverRollouts(e, aggregate, [&](std::size_t r) {
+                  return e.metrics[kVehicleChannels * r + m.channel].Get(m.metric);
+                });
+              }};
+    case VehicleMetricName::Kind::kSummed: break;
+  }
+  throw InputError("--metric", 0, "",
+                   name + " of a vehicle is summed over the channels with their normalisers: "
+                          "it needs the problem's evaluator (VehicleParetoMetric)");
+}
+
+ParetoMetric VehicleParetoMetric(const VehicleObjectiveEvaluator& evaluator,
+                                 const std::string& name) {
+  const Aggregate aggregate = evaluator.GetProblem().objective.aggregate;
+  const VehicleMetricName m = ParseVehicleMetric(name);
+  if (m.kind != VehicleMetricName::Kind::kSummed) return VehicleRawMetric(name, aggregate);
+  const VehicleObjectiveEvaluator* ev = &evaluator;
+  return {name, [aggregate, m, ev](const Evaluation& e) {
+            return OverRollouts(e, aggregate, [&](std::size_t r) {
+              double sum = 0.0;
+              for (int c = 0; c < kVehicleChannels; ++c)
+                sum += e.metrics[kVehicleChannels * r + static_cast<std::size_t>(c)].Get(m.metric) /
+                       ev->Normaliser(c, m.metric, r);
+              return sum;
+            });
+          }};
+}
+
 // ---- the metric limit ------------------------------------------------------------------------
 
-MetricLimitedEvaluator::MetricLimitedEvaluator(const PointEvaluator& base, std::string metric,
-                                               Aggregate aggregate, double epsilon, Cost cost)
-    : base_(base), metric_(std::move(metric)), aggregate_(aggregate), epsilon_(epsilon),
-      cost_(cost), names_(base.ConstraintNames()) {
-  if (std::isfinite(epsilon_)) names_.push_back(metric_ + "_limit");
+MetricLimitedEvaluator::MetricLimitedEvaluator(const PointEvaluator& base, ParetoMetric metric,
+                                               double epsilon, Cost cost)
+    : base_(base), metric_(std::move(metric)), epsilon_(epsilon), cost_(cost),
+      names_(base.ConstraintNames()) {
+  if (std::isfinite(epsilon_)) names_.push_back(metric_.name + "_limit");
   baseline_ = Wrap(base.Baseline());
 }
 
+MetricLimitedEvaluator::MetricLimitedEvaluator(const PointEvaluator& base,
+                                               const std::string& metric, Aggregate aggregate,
+                                               double epsilon, Cost cost)
+    : MetricLimitedEvaluator(base, ChannelParetoMetric(metric, aggregate), epsilon, cost) {}
+
 Evaluation MetricLimitedEvaluator::Wrap(Evaluation e) const {
-  const double m = AggregateMetric(e, metric_, aggregate_);
+  const double m = metric_.value(e);
   if (std::isfinite(epsilon_)) {
     // Scaled like tune's u_max / tv limits: metric / limit - 1, O(1) near the boundary. An
     // epsilon <= 0 (a metric that reaches 0) is held as an absolute difference instead.
@@ -191,10 +289,16 @@ BaselinePlacement PlaceBaseline(const Evaluation& baseline, double baseline_metr
 ParetoSummary Pareto(const PointEvaluator& evaluator, const SearchSpace01& space,
                      Aggregate aggregate, const ParetoOptions& options,
                      const ObjectiveEvaluator* simulation) {
+  return Pareto(evaluator, space, ChannelParetoMetric(options.metric, aggregate), aggregate,
+                options, simulation);
+}
+
+ParetoSummary Pareto(const PointEvaluator& evaluator, const SearchSpace01& space,
+                     const ParetoMetric& metric, Aggregate aggregate,
+                     const ParetoOptions& options, const ObjectiveEvaluator* simulation) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
-  CheckParetoMetric(options.metric);
   if (options.points < 1 || options.points > kMaxParetoPoints)
     throw InputError("--points", 0, "",
                      "must be 1.." + std::to_string(kMaxParetoPoints) + " (got " +
@@ -210,10 +314,10 @@ ParetoSummary Pareto(const PointEvaluator& evaluator, const SearchSpace01& space
   const long share = options.budget / runs;
 
   ParetoSummary out;
-  out.metric = options.metric;
+  out.metric = metric.name;
   out.aggregate = aggregate;
   out.baseline = evaluator.Baseline();
-  out.baseline_metric = AggregateMetric(out.baseline, options.metric, aggregate);
+  out.baseline_metric = metric.value(out.baseline);
 
   long used = 0;
   int run_index = 0;
@@ -261,7 +365,7 @@ ParetoSummary Pareto(const PointEvaluator& evaluator, const SearchSpace01& space
     r.wall_time = s.wall_time;
     r.found_feasible = s.found_feasible;
     r.objective = s.best.cost;
-    r.metric = AggregateMetric(s.best, options.metric, aggregate);
+    r.metric = metric.value(s.best);
     r.fate = s.found_feasible ? "candidate" : "no feasible point";
     out.rungs.push_back(r);
     if (s.found_feasible) candidates.push_back({s.best.design, out.rungs.size() - 1});
@@ -274,14 +378,14 @@ ParetoSummary Pareto(const PointEvaluator& evaluator, const SearchSpace01& space
   const TuneSummary top = run(evaluator, "unconstrained", first, {}, simulation);
   record("unconstrained", kInf, top);
   if (top.found_feasible && n > 1 && !interrupted()) {
-    const double m_hi = AggregateMetric(top.best, options.metric, aggregate);
+    const double m_hi = metric.value(top.best);
     // Rung min: the smallest feasible metric (Ceres is skipped: its surrogate is tracking).
-    const MetricLimitedEvaluator min_ev(evaluator, options.metric, aggregate, kInf,
+    const MetricLimitedEvaluator min_ev(evaluator, metric, kInf,
                                         MetricLimitedEvaluator::Cost::kMetric);
-    const TuneSummary low = run(min_ev, "min " + options.metric, share, {top.best.design}, nullptr);
-    record("min " + options.metric, kInf, low);
+    const TuneSummary low = run(min_ev, "min " + metric.name, share, {top.best.design}, nullptr);
+    record("min " + metric.name, kInf, low);
     const Design floor_design = low.found_feasible ? low.best.design : top.best.design;
-    const double m_lo = low.found_feasible ? AggregateMetric(low.best, options.metric, aggregate) : m_hi;
+    const double m_lo = low.found_feasible ? metric.value(low.best) : m_hi;
     if (!(m_lo < m_hi * (1.0 - kFlatFraction))) {
       out.rungs.back().fate += " (the metric cannot be lowered: the front is one point)";
     } else {
@@ -291,8 +395,8 @@ ParetoSummary Pareto(const PointEvaluator& evaluator, const SearchSpace01& space
         const double eps = i == n - 1 ? m_lo + kFloorSlack * std::fabs(m_lo)
                            : m_lo > 0 ? m_hi * std::pow(m_lo / m_hi, f)
                                       : m_hi + f * (m_lo - m_hi);
-        const std::string name = options.metric + " <= " + Num(eps, 6);
-        const MetricLimitedEvaluator ev(evaluator, options.metric, aggregate, eps,
+        const std::string name = metric.name + " <= " + Num(eps, 6);
+        const MetricLimitedEvaluator ev(evaluator, metric, eps,
                                         MetricLimitedEvaluator::Cost::kObjective);
         const TuneSummary s = run(ev, name, share, {previous, floor_design}, simulation);
         record(name, eps, s);
@@ -315,7 +419,7 @@ ParetoSummary Pareto(const PointEvaluator& evaluator, const SearchSpace01& space
     ++out.verifications;
     ParetoRung& r = out.rungs[c.rung];
     r.objective = e.cost;
-    r.metric = AggregateMetric(e, options.metric, aggregate);
+    r.metric = metric.value(e);
     if (!e.feasible || !std::isfinite(e.cost) || !std::isfinite(r.metric)) {
       r.fate = "infeasible when re-simulated (dropped)";
       continue;
@@ -336,7 +440,7 @@ ParetoSummary Pareto(const PointEvaluator& evaluator, const SearchSpace01& space
   if (floor_ok)
     for (std::size_t c = 0; c < ok.size(); ++c)
       if (ok[c].rung == 1) {
-        out.rungs[1].fate = "the lower end (" + options.metric + " " + Num(out.rungs[1].metric) +
+        out.rungs[1].fate = "the lower end (" + metric.name + " " + Num(out.rungs[1].metric) +
                             "); superseded by the last rung";
         ok.erase(ok.begin() + static_cast<long>(c));
         break;
@@ -370,10 +474,10 @@ ParetoSummary Pareto(const PointEvaluator& evaluator, const SearchSpace01& space
   const std::vector<std::string>& names = evaluator.ConstraintNames();
   for (std::size_t i = 0; i < out.baseline.constraints.size() && i < names.size(); ++i)
     if (out.baseline.constraints[i] > 0) violated.push_back(names[i]);
-  out.placement = PlaceBaseline(out.baseline, out.baseline_metric, out.points, options.metric, violated);
+  out.placement = PlaceBaseline(out.baseline, out.baseline_metric, out.points, metric.name, violated);
   out.wall_time = elapsed();
   if (interrupted())
-    out.termination = "interrupted (Ctrl-C): the rungs run so far";
+    out.termination = "interrupted (stop requested): the rungs run so far";
   else if (out.interrupted)
     out.termination = "time limit reached: the rungs run so far";
   else

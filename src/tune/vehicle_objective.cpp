@@ -130,6 +130,7 @@ Evaluation VehicleObjectiveEvaluator::Score(const Design& design,
   for (std::size_t r = 0; r < R; ++r) {
     const VehicleMetrics& m = rollouts[r];
     for (int c = 0; c < kVehicleChannels; ++c) e.metrics.push_back(m.channel[c]);
+    e.rotor_sat_frac.push_back(m.rotor_sat_frac);
     double cost = kInf;
     if (!m.diverged) {
       cost = 0.0;

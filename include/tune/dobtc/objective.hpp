@@ -36,6 +36,8 @@ struct Evaluation {
   /// Per scenario (a channel problem); an evaluator of several channels documents its own
   /// layout (the search stages never read it).
   std::vector<Metrics> metrics;
+  /// A vehicle problem's rotor_sat_frac (SPEC 10) per rollout; empty for a channel problem.
+  std::vector<double> rotor_sat_frac;
 };
 
 /// What a search stage needs of an objective: scores of designs and the constraint names.

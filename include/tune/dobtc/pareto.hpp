@@ -2,8 +2,10 @@
 /// \file pareto.hpp
 /// `dobtc pareto` (issue 12): the trade-off between a problem's objective (tune's cost,
 /// objective.hpp) and one metric (chattering tv_per_s, effort or u_max, aggregated over the
-/// scenarios like the objective), as the non-dominated set of points with their gains, under
-/// the constraints `tune` enforces (the criteria, D1, D2, the u_max / tv limits).
+/// scenarios like the objective; for a vehicle also rotor_sat_frac), as the non-dominated set
+/// of points with their gains, under the constraints `tune` enforces (the criteria, D1, D2,
+/// the u_max / tv / rotor saturation limits). The metric is a ParetoMetric: a name and a
+/// function of an Evaluation, so the ladder runs on channel and vehicle evaluators alike.
 ///
 /// Method: the epsilon-constraint ladder on the tune pipeline (tuner.hpp), chosen because it
 /// reuses tune's constraint handling, criteria and batch evaluator unchanged (a population
@@ -27,6 +29,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <memory>
 #include <functional>
 #include <string>
 #include <vector>
@@ -50,15 +53,44 @@ double AggregateMetric(const Evaluation& e, MetricId metric, Aggregate aggregate
 /// The same by name (throws std::invalid_argument for a name that is not a metric).
 double AggregateMetric(const Evaluation& e, const std::string& metric, Aggregate aggregate);
 
-/// Another evaluator with the limit AggregateMetric <= epsilon added to its constraints
+/// The traded metric of a point: its name (labels, "<name>_limit") and its value, aggregated
+/// over the point's rollouts, +inf if any diverged.
+struct ParetoMetric {
+  std::string name;
+  std::function<double(const Evaluation&)> value;
+};
+/// A channel problem's: AggregateMetric of `name` (CheckParetoMetric first).
+ParetoMetric ChannelParetoMetric(const std::string& name, Aggregate aggregate);
+
+class VehicleObjectiveEvaluator;
+/// A vehicle problem's (SPEC 10), aggregated over the rollouts like its objective:
+///   rotor_sat_frac          the rollout's share of saturated rotor samples;
+///   tv_per_s, effort, u_max the sum over the four channels of the channel's metric divided by
+///                           the objective's normaliser (the baseline's value in that rollout
+///                           when normalize = "baseline", the default: the channels' units
+///                           differ; the baseline then scores 4 with aggregate = mean);
+///   <channel>.<metric>      one channel's metric, raw (e.g. roll.tv_per_s, altitude.u_max).
+/// Throws InputError("--metric") for another name. `evaluator` must outlive the result.
+ParetoMetric VehicleParetoMetric(const VehicleObjectiveEvaluator& evaluator,
+                                 const std::string& name);
+/// Throws InputError("--metric") unless `name` is one of the above.
+void CheckVehicleParetoMetric(const std::string& name);
+/// rotor_sat_frac and <channel>.<metric>, which need no normaliser, aggregated by `aggregate`
+/// (throws InputError for the summed ones).
+ParetoMetric VehicleRawMetric(const std::string& name, Aggregate aggregate);
+
+/// Another evaluator with the limit metric <= epsilon added to its constraints
 /// (c = metric / epsilon - 1, named "<metric>_limit"; none if epsilon is +inf), and scored by
 /// the objective or by the aggregated metric itself (then cost = +inf if diverged).
 /// Thread safety: as `base`.
 class MetricLimitedEvaluator : public PointEvaluator {
  public:
   enum class Cost { kObjective, kMetric };
-  MetricLimitedEvaluator(const PointEvaluator& base, std::string metric, Aggregate aggregate,
-                         double epsilon, Cost cost);
+  MetricLimitedEvaluator(const PointEvaluator& base, ParetoMetric metric, double epsilon,
+                         Cost cost);
+  /// A channel metric by name (ChannelParetoMetric).
+  MetricLimitedEvaluator(const PointEvaluator& base, const std::string& metric,
+                         Aggregate aggregate, double epsilon, Cost cost);
   Evaluation Evaluate(const Design& design) const override;
   std::vector<Evaluation> EvaluateMany(const std::vector<Design>& designs) const override;
   int LanesPerEvaluation() const override { return base_.LanesPerEvaluation(); }
@@ -69,8 +101,7 @@ class MetricLimitedEvaluator : public PointEvaluator {
   Evaluation Wrap(Evaluation e) const;
 
   const PointEvaluator& base_;
-  std::string metric_;
-  Aggregate aggregate_;
+  ParetoMetric metric_;
   double epsilon_;
   Cost cost_;
   std::vector<std::string> names_;
@@ -132,7 +163,7 @@ struct BaselinePlacement {
 
 struct ParetoSummary {
   std::string metric;
-  Aggregate aggregate = Aggregate::kMean;
+  Aggregate aggregate = Aggregate::kMean;  ///< of the objective (and of the metric)
   Evaluation baseline;
   double baseline_metric = 0;
   std::vector<ParetoPoint> points;  ///< non-dominated, verified feasible, by increasing metric
@@ -153,6 +184,10 @@ struct ParetoSummary {
 ParetoSummary Pareto(const PointEvaluator& evaluator, const SearchSpace01& space,
                      Aggregate aggregate, const ParetoOptions& options,
                      const ObjectiveEvaluator* simulation = nullptr);
+/// The same with any metric (options.metric is not read; metric.name names it).
+ParetoSummary Pareto(const PointEvaluator& evaluator, const SearchSpace01& space,
+                     const ParetoMetric& metric, Aggregate aggregate,
+                     const ParetoOptions& options, const ObjectiveEvaluator* simulation);
 /// The ladder on a channel problem: one ObjectiveEvaluator for every rung.
 ParetoSummary Pareto(const Problem& problem, const ParetoOptions& options);
 

@@ -55,9 +55,12 @@ class VehicleObjectiveEvaluator : public PointEvaluator {
   /// Scores the rollouts of one design (R of them, SimulateVehicleProblem's order).
   Evaluation Score(const Design& design, const std::vector<VehicleMetrics>& rollouts) const;
   const std::vector<VehicleMetrics>& BaselineRollouts() const { return baseline_rollouts_; }
+  const VehicleProblem& GetProblem() const { return problem_; }
+  /// The normaliser n_cm(r) of channel c's `metric` in rollout r (1 unless normalize =
+  /// baseline; 1 where the baseline's value is 0 or not finite).
+  double Normaliser(int c, MetricId metric, std::size_t r) const;
 
  private:
-  double Normaliser(int c, MetricId metric, std::size_t r) const;
 
   const VehicleProblem& problem_;
   int threads_;
