@@ -5,6 +5,7 @@
 // (tests/support/vehicle-cases.json).
 
 #include "dobtc/vehicle_problem.hpp"
+#include "dobtc/vehicle_rollout.hpp"
 
 #include <filesystem>
 #include <fstream>
@@ -274,6 +275,21 @@ TEST(VehicleProblemErrors, NegativeOmegaMaxOrMotorTau) {
             std::string(kSource) + ":2: [plant] motor_tau: must be >= 0 (got -0.02)");
   EXPECT_EQ(ErrorOf(Vehicle(kOneScenario, "[plant]\nomega_max = 0\n")),
             std::string(kSource) + ":2: [plant] omega_max: must be > 0 (got 0)");
+}
+
+TEST(VehicleProblemErrors, OmegaMaxWhoseSquareIsNoLimit) {
+  // 1e308^2 = inf would clip nothing: refused, like anything above kMaxOmegaMax.
+  EXPECT_EQ(ErrorOf(Vehicle(kOneScenario, "[model]\nomega_max = 1e308\n")),
+            std::string(kSource) +
+                ":2: [model] omega_max: must be <= 100000 rad/s (the rotors are clipped at "
+                "omega_max^2, which must stay finite; got 1e+308)");
+  EXPECT_NE(ErrorOf(Vehicle(kOneScenario, "[plant]\nomega_max = 2e5\n")).find("must be <= 100000"),
+            std::string::npos);
+  VehicleParameters v;
+  v.omega_max = 1e9;
+  EXPECT_THROW(ValidateVehicleParameters(v, "model"), std::invalid_argument);
+  v.omega_max = kMaxOmegaMax;
+  EXPECT_NO_THROW(ValidateVehicleParameters(v, "model"));
 }
 
 TEST(VehicleProblemErrors, UncertaintyHalfWidthOfOneOrMoreOnAPositiveParameter) {

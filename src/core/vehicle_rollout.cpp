@@ -78,6 +78,9 @@ void ValidateVehicleParameters(const VehicleParameters& v, const std::string& wh
   positive("k_thrust", p.k_thrust);
   positive("b_drag", p.b_drag);
   positive("omega_max", v.omega_max);
+  if (!(v.omega_max <= kMaxOmegaMax))
+    throw std::invalid_argument(which + ".omega_max must be <= " + std::to_string(kMaxOmegaMax) +
+                                " rad/s");
   non_negative("motor_tau", v.motor_tau);
 }
 

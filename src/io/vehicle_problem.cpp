@@ -97,6 +97,10 @@ class VehicleParser {
       const bool may_be_zero = key == "Jr" || key == "motor_tau";
       if (const auto x = may_be_zero ? s.NonNegative(key) : s.Positive(key)) *slot = *x;
     }
+    if (out.omega_max > kMaxOmegaMax)
+      s.Fail("omega_max", "must be <= " + internal::Show(kMaxOmegaMax) +
+                              " rad/s (the rotors are clipped at omega_max^2, which must stay "
+                              "finite; got " + internal::Show(out.omega_max) + ")");
   }
 
   void ReadVehicle() {

@@ -28,6 +28,12 @@ constexpr int kVehicleChannels = 4;
 /// `[vehicle] rotors`: the plus-frame mixer with limits (default), or U straight on the plant.
 enum class RotorMode { kMixer, kNone };
 
+/// Largest omega_max accepted [rad/s] (problem files and ValidateVehicleParameters): the mixer
+/// clips w_i to [0, omega_max^2], which must stay a finite number far from overflow (1e308
+/// would make omega_max^2 = inf: no limit at all). 1e5 rad/s is ~1e6 rpm, thirty times a fast
+/// real rotor.
+constexpr double kMaxOmegaMax = 1e5;
+
 /// `[model]` / `[plant]`: section 1's parameters plus the rotor limit and lag (SPEC 10).
 struct VehicleParameters {
   QuadrotorParameters body;   ///< m g l Ixx Iyy Izz Jr k_thrust b_drag
