@@ -131,6 +131,7 @@ add_library(dobtc_report
   src/report/tuning_section.cpp
   src/report/algorithms_section.cpp
   src/report/pareto_section.cpp
+  src/report/vehicle_section.cpp
   src/report/machine_section.cpp
 )
 # The vehicle batch kernel's lane-wise sqrt (rotor speeds) vectorises only without errno;

@@ -145,6 +145,9 @@ std::string Context::PaperPreset(const std::string& stem) const {
 std::string Context::RobustProblem(const std::string& stem) const {
   return (std::filesystem::path(options_.problems_dir) / "robust" / (stem + ".toml")).string();
 }
+std::string Context::VehicleProblemPath(const std::string& stem) const {
+  return (std::filesystem::path(options_.problems_dir) / "vehicle" / (stem + ".toml")).string();
+}
 std::string Context::ResultsFile(const std::string& name) const {
   std::filesystem::path problems = std::filesystem::path(options_.problems_dir).lexically_normal();
   if (problems.filename().empty()) problems = problems.parent_path();  // "problems/"
@@ -157,7 +160,7 @@ std::string Context::ResultsFile(const std::string& name) const {
 
 namespace {
 
-constexpr int kSections = 7;
+constexpr int kSections = 8;
 const char* const kTitles[kSections] = {
     "Kernel throughput",
     "The paper's \"integrator-free\" claim, measured",
@@ -165,10 +168,21 @@ const char* const kTitles[kSections] = {
     "Tuning results",
     "Algorithms compared",
     "Pareto fronts: tracking against chattering",
+    "The vehicle (SPEC 10)",
     "Machine and build",
 };
 const char* const kKeys[kSections] = {"kernel", "quadrature", "reproduction", "tuning",
-                                      "algorithms", "pareto", "machine"};
+                                      "algorithms", "pareto", "vehicle", "machine"};
+
+/// A section's markdown with its leading "## N. " heading numbered `n` (a section that writes
+/// its own number keeps the run's numbering whatever that number was).
+std::string Renumbered(std::string md, int n) {
+  if (md.rfind("## ", 0) != 0) return md;
+  std::size_t i = 3;
+  while (i < md.size() && std::isdigit(static_cast<unsigned char>(md[i]))) ++i;
+  if (i == 3 || md.compare(i, 2, ". ") != 0) return md;
+  return md.replace(3, i - 3, std::to_string(n));
+}
 
 }  // namespace
 
@@ -193,12 +207,18 @@ std::string BenchHelp() {
          "  6. Pareto fronts (dobtc pareto, tv_per_s): roll-parabolic, pitch-ramp, yaw-chirp,\n"
          "     each with sgn, sat and tanh switching on one plot, the paper's gains placed\n"
          "     against them (6 points, budget 1400 per front, seed 1).\n"
-         "  7. Machine and build: CPU, cores, compiler, flags, ISA clone, commit, date.\n"
+         "  7. The vehicle (SPEC 10, problems/vehicle/): vehicle-steps/s, scalar vs batch path, 1\n"
+         "     and 2 threads, against the channel batch kernel (hover-turn, T = 2 s, 32\n"
+         "     rollouts); the paper's gains on the coupled vehicle vs the decoupled channels\n"
+         "     (the 8 paper-*.toml: ITAE, rotor saturation, attitude, C6); a robust tune of all\n"
+         "     four channels (robust-hover-turn, pipeline, budget 600, seed 1), baseline vs tuned.\n"
+         "  8. Machine and build: CPU, cores, compiler, flags, ISA clone, commit, date.\n"
          "--quick (a smoke run, under 2 minutes): fewer timing repetitions and a shorter naive\n"
          "Simpson sweep; tuning budget 60 on 4 presets (one per channel) and 1 robust problem;\n"
          "algorithms with budget 60 on 1 preset and 1 seed; section 3 keeps every 200th sample\n"
-         "of its curves (full: every 50th); pareto fronts of 3 points, budget 60. Sections 2 and 7\n"
-         "are the same.\n"
+         "of its curves (full: every 50th); pareto fronts of 3 points, budget 60; the vehicle\n"
+         "section times T = 0.5 s with 16 rollouts, runs 2 of the 8 paper files and tunes with\n"
+         "budget 30. Sections 2 and 8 are the same.\n"
          "Full run: about 10 minutes on 2 cores (most of it section 4). Exit 1 if a plot could\n"
          "not be rendered (e.g. gnuplot missing: the report says so); exit 2 on bad input.";
 }
@@ -213,7 +233,7 @@ BenchResult RunBenchmarkReport(const BenchOptions& options) {
                      "no paper/ presets in this directory; run from the repository root or "
                      "pass --problems DIR");
   for (int s : options.sections)
-    if (s < 1 || s > kSections) throw InputError("--sections", 0, "", "sections are 1..7");
+    if (s < 1 || s > kSections) throw InputError("--sections", 0, "", "sections are 1..8");
   if (options.out_dir.empty()) throw InputError("--out", 0, "", "must not be empty");
   {
     std::error_code ec;
@@ -261,11 +281,12 @@ BenchResult RunBenchmarkReport(const BenchOptions& options) {
       case 4: s = report::TuningSection(ctx); break;
       case 5: s = report::AlgorithmsSection(ctx); break;
       case 6: s = report::ParetoSection(ctx); break;
-      case 7: s = report::MachineSection(ctx, times); break;
+      case 7: s = report::VehicleSection(ctx); break;
+      case 8: s = report::MachineSection(ctx, times); break;
     }
     const double secs = report::SecondsSince(t0);
     times.emplace_back(kTitles[n - 1], secs);
-    md[n - 1] = s.markdown;
+    md[n - 1] = Renumbered(s.markdown, n);
     if (!s.snippet.empty()) snippets += s.snippet + "\n";
     s.headline["section_seconds"] = secs;
     headline[kKeys[n - 1]] = s.headline;
@@ -285,7 +306,7 @@ BenchResult RunBenchmarkReport(const BenchOptions& options) {
       << report::Fixed(result.wall_time, 0) << " s.\n\n";
   if (options.quick)
     out << "**Quick run**: small budgets and few presets, for a smoke test; the numbers of "
-           "sections 1, 4 and 5 are not the reference ones (see `results/paper-benchmark/`).\n\n";
+           "sections 1, 4, 5 and 7 are not the reference ones (see `results/paper-benchmark/`).\n\n";
   if (!result.missing_plots.empty())
     out << "**Warning**: " << result.missing_plots.size()
         << " plot(s) could not be rendered: " << ctx.GnuplotProblem() << "\n\n";

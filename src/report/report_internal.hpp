@@ -48,6 +48,8 @@ class Context {
   /// problems/paper/<stem>.toml, problems/robust/<stem>.toml
   std::string PaperPreset(const std::string& stem) const;
   std::string RobustProblem(const std::string& stem) const;
+  /// problems/vehicle/<stem>.toml
+  std::string VehicleProblemPath(const std::string& stem) const;
   /// results/<name>, beside the problems directory (files kept on purpose, e.g. best-known.csv).
   std::string ResultsFile(const std::string& name) const;
 
@@ -72,6 +74,7 @@ Section ReproductionSection(Context& ctx);
 Section TuningSection(Context& ctx);
 Section AlgorithmsSection(Context& ctx);
 Section ParetoSection(Context& ctx);
+Section VehicleSection(Context& ctx);
 /// `section_seconds`: the wall time of each section that ran before (title, seconds).
 Section MachineSection(Context& ctx,
                        const std::vector<std::pair<std::string, double>>& section_seconds);

@@ -17,10 +17,15 @@
 ///   5. Algorithms compared at equal evaluation budgets, several seeds.
 ///   6. Pareto fronts (pareto.hpp): three paper presets, objective against tv_per_s, sgn vs
 ///      sat vs tanh on one plot, the paper's gains placed against them.
-///   7. Machine and build.
+///   7. The vehicle (SPEC 10): vehicle-steps/s, scalar vs batch path, 1 and 2 threads, against
+///      the channel batch kernel; the paper's gains on the coupled vehicle against the decoupled
+///      channels (problems/vehicle/paper-*.toml); a robust tune of all four channels at once
+///      (problems/vehicle/robust-hover-turn.toml), baseline vs tuned over every plant draw.
+///   8. Machine and build.
 ///
 /// Every file is written atomically (atomic_file.hpp); report.md is written last. Problem
-/// files are read from `problems_dir` (problems/paper/*.toml, problems/robust/*.toml).
+/// files are read from `problems_dir` (problems/paper/*.toml, problems/robust/*.toml,
+/// problems/vehicle/*.toml).
 
 #include <functional>
 #include <utility>
@@ -32,10 +37,10 @@ namespace dobtc {
 struct BenchOptions {
   bool quick = false;              ///< a smoke-sized run (< 2 minutes): see BenchQuickHelp()
   std::string out_dir = "results/paper-benchmark";
-  std::string problems_dir = "problems";  ///< holds paper/ and robust/
+  std::string problems_dir = "problems";  ///< holds paper/, robust/ and vehicle/
   std::string command_line;        ///< printed at the top of report.md ("dobtc bench ...")
   std::string gnuplot = "gnuplot"; ///< the gnuplot executable
-  std::vector<int> sections{1, 2, 3, 4, 5, 6, 7};  ///< which sections to run (others: skipped)
+  std::vector<int> sections{1, 2, 3, 4, 5, 6, 7, 8};  ///< which sections to run (others: skipped)
   /// One line per step ("[bench 4/6] tuning roll-parabolic-sat (7/32)"); default: stderr.
   std::function<void(const std::string&)> progress;
 };
