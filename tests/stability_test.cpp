@@ -22,6 +22,7 @@
 
 #include "dobtc/observer.hpp"
 #include "dobtc/problem.hpp"
+#include "support/cli_runner.hpp"
 #include "support/closed_loop_fixtures.hpp"
 
 namespace dobtc {
@@ -535,20 +536,12 @@ TEST(CheckStability, ThePaperGainsFailC2OnChirpRowsAndC3AlmostEverywhere) {
 
 // ---- the CLI -----------------------------------------------------------------------------
 
-/// Runs the dobtc executable with `args` (a shell command tail); returns its exit status.
+/// Runs the dobtc executable with `args` (a shell command tail); returns its exit status and,
+/// if `out` is given, its stdout (support/cli_runner.hpp).
 int RunCli(const std::string& args, std::string* out = nullptr) {
-  const std::string cmd = std::string("'") + DOBTC_CLI_PATH + "' " + args;
-  if (!out) {
-    const int status = std::system((cmd + " > /dev/null 2>&1").c_str());
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  }
-  FILE* pipe = popen((cmd + " 2>/dev/null").c_str(), "r");
-  if (!pipe) return -1;
-  char buf[4096];
-  out->clear();
-  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, pipe)) > 0;) out->append(buf, n);
-  const int status = pclose(pipe);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  const testing::CliResult r = testing::RunCliStdout(args);
+  if (out) *out = r.output;
+  return r.status;
 }
 
 std::string TempPath(const std::string& name) {

@@ -62,8 +62,10 @@ TEST(VehicleParetoMetric, RawMetricsAreTheRolloutMeanOrMaxAndInfiniteIfDiverged)
   EXPECT_TRUE(std::isinf(VehicleRawMetric("rotor_sat_frac", Aggregate::kMean).value(e)));
   EXPECT_TRUE(std::isinf(VehicleRawMetric("roll.tv_per_s", Aggregate::kMean).value(e)));
   for (const char* bad : {"ITAE", "roll.nonsense", "thrust.tv_per_s", "rotor"})
-    EXPECT_THROW(CheckVehicleParetoMetric(bad), InputError) << bad;
-  EXPECT_THROW(VehicleRawMetric("tv_per_s", Aggregate::kMean), InputError);  // needs normalisers
+    EXPECT_THROW(CheckVehicleParetoMetric(bad), std::invalid_argument) << bad;
+  EXPECT_EQ(VehicleParetoMetricProblem("roll.tv_per_s"), "");
+  EXPECT_NE(VehicleParetoMetricProblem("ITAE").find("unknown metric 'ITAE'"), std::string::npos);
+  EXPECT_THROW(VehicleRawMetric("tv_per_s", Aggregate::kMean), std::invalid_argument);
 }
 
 TEST(VehiclePareto, FrontIsFeasibleNonDominatedAndThreadIndependent) {

@@ -63,7 +63,7 @@ Command AddBenchCommand(CLI::App& app) {
   sub->add_option("--sections", a->sections,
                   "run only these sections (e.g. 1,2); the others are marked skipped")
       ->delimiter(',')
-      ->check(CLI::Range(1, 7));
+      ->check(CLI::Range(1, 8));
   sub->add_option("--gnuplot", a->gnuplot, "the gnuplot executable")->capture_default_str();
   return {sub, [a] { return RunBench(*a); }};
 }

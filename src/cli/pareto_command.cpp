@@ -74,7 +74,8 @@ class FrontKind {
 class ChannelFront : public FrontKind {
  public:
   ChannelFront(Problem p, const std::string& metric) : p_(std::move(p)) {
-    CheckParetoMetric(metric);
+    if (const std::string why = ChannelParetoMetricProblem(metric); !why.empty())
+      throw InputError("--metric", 0, "", why);
     const SearchSpace01 space(p_.search, p_.baseline);
     if (space.Dimension() == 0)
       throw InputError(p_.path, 0, "[search]",
@@ -112,7 +113,8 @@ class VehicleFront : public FrontKind {
  public:
   VehicleFront(VehicleProblem p, const std::string& metric, int threads)
       : p_(std::move(p)), metric_(metric), threads_(threads) {
-    CheckVehicleParetoMetric(metric);
+    if (const std::string why = VehicleParetoMetricProblem(metric); !why.empty())
+      throw InputError("--metric", 0, "", why);
     if (VehicleSearchSpace(p_, p_.baseline).Dimension() == 0)
       throw InputError(p_.path, 0, "[vehicle.<channel>.search]",
                        "nothing to search: give at least one channel's gain a [lo, hi] box");
@@ -273,6 +275,12 @@ int RunPareto(const ParetoArgs& a) {
   if (a.points < 1 || a.points > kMaxParetoPoints)
     throw InputError("--points", 0, "", "must be 1.." + std::to_string(kMaxParetoPoints));
   const long budget = static_cast<long>(ParseInteger(a.budget, "--budget", 1, 1'000'000'000));
+  if (budget < MinParetoBudget(a.points))
+    throw InputError("--budget", 0, "",
+                     "must be >= " + std::to_string(MinParetoBudget(a.points)) + " for " +
+                         std::to_string(a.points) + " points (" + std::to_string(kMinRungBudget) +
+                         " evaluations for each of the ladder's runs; got " +
+                         std::to_string(budget) + ")");
   const std::uint64_t seed =
       ParseInteger(a.seed, "--seed", 0, std::numeric_limits<std::uint64_t>::max());
   std::vector<SwitchFunction> variants = ParseSwitches(a.switches);

@@ -106,7 +106,6 @@ class VehicleTuneJob : public TuneJob {
         gains_from_(gains_from),
         threads_(options.threads),
         space_(VehicleSearchSpace(p_, p_.baseline)) {
-    if (options.budget < 1) throw InputError("--budget", 0, "", "must be >= 1 evaluation");
     if (space_.Dimension() == 0)
       throw InputError(p_.path, 0, "[vehicle.<channel>.search]",
                        "nothing to search: give at least one channel's gain a [lo, hi] box");

@@ -476,7 +476,7 @@ Section VehicleSection(Context& ctx) {
   }
 
   // ---- (c) robust tuning ----------------------------------------------------------------------
-  const long budget = quick ? 30 : 600;
+  const long budget = quick ? 150 : 600;
   const VehicleProblem rp = LoadVehicleProblem(ctx.VehicleProblemPath("robust-hover-turn"));
   ctx.Progress(kSection, "vehicle: tuning " + rp.name + " (" + std::to_string(rp.RolloutCount()) +
                              " rollouts per evaluation, budget " + std::to_string(budget) + ")");

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <utility>
 
@@ -55,17 +56,22 @@ const std::vector<std::string>& ParetoMetricNames() {
   return v;
 }
 
-void CheckParetoMetric(const std::string& metric) {
+std::string ChannelParetoMetricProblem(const std::string& metric) {
   if (metric == "rotor_sat_frac")
-    throw InputError("--metric", 0, "",
-                     "rotor_sat_frac is a vehicle metric (SPEC 10); this is a channel problem: "
-                     "use tv_per_s, effort or u_max");
+    return "rotor_sat_frac is a vehicle metric (SPEC 10); this is a channel problem: use "
+           "tv_per_s, effort or u_max";
   for (const std::string& m : ParetoMetricNames())
-    if (m == metric) return;
-  throw InputError("--metric", 0, "", "unknown metric '" + metric +
-                                          "'; one of tv_per_s, effort, u_max (rotor_sat_frac "
-                                          "for vehicle problems)");
+    if (m == metric) return "";
+  return "unknown metric '" + metric +
+         "'; one of tv_per_s, effort, u_max (rotor_sat_frac for vehicle problems)";
 }
+
+void CheckParetoMetric(const std::string& metric) {
+  const std::string why = ChannelParetoMetricProblem(metric);
+  if (!why.empty()) throw std::invalid_argument("metric: " + why);
+}
+
+long MinParetoBudget(int points) { return kMinRungBudget * (points == 1 ? 1 : points + 1); }
 
 double AggregateMetric(const Evaluation& e, const std::string& metric, Aggregate aggregate) {
   const auto id = MetricFromString(metric);
@@ -116,26 +122,38 @@ struct VehicleMetricName {
   MetricId metric = MetricId::kITAE;
 };
 
-VehicleMetricName ParseVehicleMetric(const std::string& name) {
-  const std::string bad = "unknown metric '" + name +
-                          "' for a vehicle problem; one of rotor_sat_frac, tv_per_s, effort, "
-                          "u_max (summed over the channels, normalised) or <channel>.<metric> "
-                          "(e.g. roll.tv_per_s)";
-  if (name == "rotor_sat_frac") return {VehicleMetricName::Kind::kRotorSat};
+/// `name` taken apart, or "" in `why` with the reason it is not a vehicle metric.
+std::optional<VehicleMetricName> ParseVehicleMetric(const std::string& name, std::string* why) {
+  *why = "unknown metric '" + name +
+         "' for a vehicle problem; one of rotor_sat_frac, tv_per_s, effort, u_max (summed over "
+         "the channels, normalised) or <channel>.<metric> (e.g. roll.tv_per_s)";
+  if (name == "rotor_sat_frac") return VehicleMetricName{VehicleMetricName::Kind::kRotorSat};
   const std::size_t dot = name.find('.');
   if (dot == std::string::npos) {
-    if (name != "tv_per_s" && name != "effort" && name != "u_max")
-      throw InputError("--metric", 0, "", bad);
-    return {VehicleMetricName::Kind::kSummed, 0, *MetricFromString(name)};
+    if (name != "tv_per_s" && name != "effort" && name != "u_max") return std::nullopt;
+    return VehicleMetricName{VehicleMetricName::Kind::kSummed, 0, *MetricFromString(name)};
   }
   const auto id = MetricFromString(name.substr(dot + 1));
   for (std::size_t c = 0; c < kVehicleChannels; ++c)
     if (id && name.substr(0, dot) == ToString(kVehicleChannelOrder[c]))
-      return {VehicleMetricName::Kind::kChannel, c, *id};
-  throw InputError("--metric", 0, "", bad);
+      return VehicleMetricName{VehicleMetricName::Kind::kChannel, c, *id};
+  return std::nullopt;
+}
+
+/// The same, throwing std::invalid_argument for a bad name.
+VehicleMetricName ParseVehicleMetric(const std::string& name) {
+  std::string why;
+  const auto m = ParseVehicleMetric(name, &why);
+  if (!m) throw std::invalid_argument("metric: " + why);
+  return *m;
 }
 
 }  // namespace
+
+std::string VehicleParetoMetricProblem(const std::string& name) {
+  std::string why;
+  return ParseVehicleMetric(name, &why) ? "" : why;
+}
 
 void CheckVehicleParetoMetric(const std::string& name) { (void)ParseVehicleMetric(name); }
 
@@ -155,9 +173,8 @@ ParetoMetric VehicleRawMetric(const std::string& name, Aggregate aggregate) {
               }};
     case VehicleMetricName::Kind::kSummed: break;
   }
-  throw InputError("--metric", 0, "",
-                   name + " of a vehicle is summed over the channels with their normalisers: "
-                          "it needs the problem's evaluator (VehicleParetoMetric)");
+  throw std::invalid_argument(name + " of a vehicle is summed over the channels with their "
+                              "normalisers: it needs the problem's evaluator (VehicleParetoMetric)");
 }
 
 ParetoMetric VehicleParetoMetric(const VehicleObjectiveEvaluator& evaluator,
@@ -300,17 +317,15 @@ ParetoSummary Pareto(const PointEvaluator& evaluator, const SearchSpace01& space
   const auto t0 = Clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
   if (options.points < 1 || options.points > kMaxParetoPoints)
-    throw InputError("--points", 0, "",
-                     "must be 1.." + std::to_string(kMaxParetoPoints) + " (got " +
-                         std::to_string(options.points) + ")");
+    throw std::invalid_argument("ParetoOptions::points must be 1.." +
+                                std::to_string(kMaxParetoPoints) + " (got " +
+                                std::to_string(options.points) + ")");
   const int n = options.points;
   const int runs = n == 1 ? 1 : n + 1;  // rung 0, rung min, rungs 1..N-1
-  if (options.budget < kMinRungBudget * runs)
-    throw InputError("--budget", 0, "",
-                     "must be >= " + std::to_string(kMinRungBudget * runs) + " for " +
-                         std::to_string(n) + " points (" + std::to_string(runs) + " runs of >= " +
-                         std::to_string(kMinRungBudget) + " evaluations; got " +
-                         std::to_string(options.budget) + ")");
+  if (options.budget < MinParetoBudget(n))
+    throw std::invalid_argument("ParetoOptions::budget must be >= " +
+                                std::to_string(MinParetoBudget(n)) + " for " + std::to_string(n) +
+                                " points (got " + std::to_string(options.budget) + ")");
   const long share = options.budget / runs;
 
   ParetoSummary out;

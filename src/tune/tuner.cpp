@@ -213,7 +213,7 @@ void RunRandomStage(TuneContext& ctx, long max_evals, std::uint64_t seed, Trace&
 }  // namespace internal
 
 void CheckTuneInputs(const Problem& problem, const TuneOptions& options) {
-  if (options.budget < 1) throw InputError("", 0, "budget", "must be >= 1 evaluation");
+  if (options.budget < 1) throw std::invalid_argument("TuneOptions::budget must be >= 1");
   const SearchSpace01 space(problem.search, problem.baseline);
   if (space.Dimension() == 0)
     throw InputError(problem.path, 0, "[search]",
@@ -232,7 +232,7 @@ TuneSummary Tune(const Problem& problem, const TuneOptions& options) {
 
 TuneSummary TuneDesign(const PointEvaluator& inner, const SearchSpace01& space,
                        const TuneOptions& options, const ObjectiveEvaluator* channel) {
-  if (options.budget < 1) throw InputError("", 0, "budget", "must be >= 1 evaluation");
+  if (options.budget < 1) throw std::invalid_argument("TuneOptions::budget must be >= 1");
   if (space.Dimension() == 0)
     throw InputError("", 0, "[search]", "nothing to search: give at least one gain a [lo, hi] box");
   for (const Design& d : options.warm_start)

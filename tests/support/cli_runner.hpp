@@ -13,11 +13,14 @@ struct CliResult {
   std::string output;   ///< stdout and stderr together
 };
 
-/// Runs `sh -c script` with $DOBTC set to the executable, in `dir`; stdout and stderr captured.
+/// Runs `sh -c script` with $DOBTC set to the executable, in `dir`; stdout and stderr captured
+/// (stdout only with `stdout_only`: stderr is dropped, e.g. to parse `--json -`).
 /// The exit status is -1 if the shell was killed by a signal.
-inline CliResult RunShellIn(const std::string& dir, const std::string& script) {
+inline CliResult RunShellIn(const std::string& dir, const std::string& script,
+                            bool stdout_only = false) {
   const std::string cmd = std::string("cd '") + dir + "' && DOBTC='" + DOBTC_CLI_PATH +
-                          "' && export DOBTC && { " + script + "\n} 2>&1";
+                          "' && export DOBTC && { " + script + "\n} " +
+                          (stdout_only ? "2>/dev/null" : "2>&1");
   CliResult r;
   FILE* p = ::popen(cmd.c_str(), "r");
   if (!p) return r;
@@ -32,6 +35,10 @@ inline CliResult RunShellIn(const std::string& dir, const std::string& script) {
 /// Runs the dobtc executable with `args` (shell words) from the source directory.
 inline CliResult RunCli(const std::string& args) {
   return RunShellIn(DOBTC_SOURCE_DIR, "\"$DOBTC\" " + args);
+}
+/// The same, capturing stdout only.
+inline CliResult RunCliStdout(const std::string& args) {
+  return RunShellIn(DOBTC_SOURCE_DIR, "\"$DOBTC\" " + args, true);
 }
 
 }  // namespace dobtc::testing

@@ -45,7 +45,7 @@ DOBTC_INLINE double Clip(double x, double lo, double hi) {
 }
 /// 1 if Clip(x, lo, hi) changes x (x < lo or x > hi), else 0.
 DOBTC_INLINE double OutsideIndicator(double x, double lo, double hi) {
-  return (x < lo) | (x > hi) ? 1.0 : 0.0;
+  return ((x < lo) | (x > hi)) ? 1.0 : 0.0;
 }
 /// The plain double value of a scalar (the Jet's value part, a lane of a pack is lane-wise).
 DOBTC_INLINE double Value(double x) { return x; }

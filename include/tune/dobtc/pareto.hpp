@@ -44,7 +44,9 @@ namespace dobtc {
 /// The metrics `--metric` accepts (SPEC 6 names): tv_per_s, effort, u_max; rotor_sat_frac is
 /// named for vehicle problems (SPEC 10) and refused for channel problems.
 const std::vector<std::string>& ParetoMetricNames();
-/// Throws InputError("--metric") unless `metric` is usable with a channel problem.
+/// Why `metric` is not usable with a channel problem, or "" if it is.
+std::string ChannelParetoMetricProblem(const std::string& metric);
+/// Throws std::invalid_argument unless `metric` is usable with a channel problem.
 void CheckParetoMetric(const std::string& metric);
 
 /// `metric` of a point aggregated over its scenarios (mean or max of the per-scenario raw
@@ -70,13 +72,15 @@ class VehicleObjectiveEvaluator;
 ///                           when normalize = "baseline", the default: the channels' units
 ///                           differ; the baseline then scores 4 with aggregate = mean);
 ///   <channel>.<metric>      one channel's metric, raw (e.g. roll.tv_per_s, altitude.u_max).
-/// Throws InputError("--metric") for another name. `evaluator` must outlive the result.
+/// Throws std::invalid_argument for another name. `evaluator` must outlive the result.
 ParetoMetric VehicleParetoMetric(const VehicleObjectiveEvaluator& evaluator,
                                  const std::string& name);
-/// Throws InputError("--metric") unless `name` is one of the above.
+/// Why `name` is not one of the above, or "" if it is.
+std::string VehicleParetoMetricProblem(const std::string& name);
+/// Throws std::invalid_argument unless `name` is one of the above.
 void CheckVehicleParetoMetric(const std::string& name);
 /// rotor_sat_frac and <channel>.<metric>, which need no normaliser, aggregated by `aggregate`
-/// (throws InputError for the summed ones).
+/// (throws std::invalid_argument for the summed ones).
 ParetoMetric VehicleRawMetric(const std::string& name, Aggregate aggregate);
 
 /// Another evaluator with the limit metric <= epsilon added to its constraints
@@ -131,6 +135,8 @@ struct ParetoOptions {
 constexpr int kMaxParetoPoints = 64;
 /// Each rung needs at least this many evaluations (a baseline, the starts, a few steps).
 constexpr long kMinRungBudget = 10;
+/// The smallest budget for `points` front points: kMinRungBudget per run of the ladder.
+long MinParetoBudget(int points);
 
 /// One rung of the ladder: what it ran and what became of its point.
 struct ParetoRung {
