@@ -99,7 +99,8 @@ if(DOBTC_TOML_HEADER_ONLY)
     # which its own error path then reports properly; Debian's library (GCC, NDEBUG,
     # TOML_ASSUME a no-op) ships that behaviour, so the fuzz build fuzzes it with toml++'s
     # asserts off (in every file of the layer that includes toml++: one definition).
-    target_compile_definitions(dobtc_io PRIVATE "TOML_ASSERT(expr)=static_assert(true)")
+    # (A compile option, not a definition: CMake drops function-style definitions.)
+    target_compile_options(dobtc_io PRIVATE "-DTOML_ASSERT(expr)=static_assert(true)")
   endif()
 else()
   target_link_libraries(dobtc_io PRIVATE tomlplusplus::tomlplusplus)

@@ -18,6 +18,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/temp_dir.hpp"
+
 #include "dobtc/errors.hpp"
 
 namespace dobtc {
@@ -25,30 +27,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class OutputFiles : public ::testing::Test {
+class OutputFiles : public testing::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::path(::testing::TempDir()) / ("dobtc-atomic-" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string P(const std::string& name) const { return (dir_ / name).string(); }
-  static std::string Read(const std::string& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  }
-  static std::string ErrorOf(const std::function<void()>& f) {
-    try {
-      f();
-    } catch (const InputError& e) {
-      return e.what();
-    }
-    return "";
-  }
-  fs::path dir_;
+  OutputFiles() : TempDirTest("atomic") {}
 };
 
 TEST_F(OutputFiles, NewAndRegularFilesAreReplacedAtomicallyKeepingTheirMode) {

@@ -19,6 +19,7 @@
 #include "dobtc/errors.hpp"
 #include "dobtc/search_space.hpp"
 #include "dobtc/tuner.hpp"
+#include "support/temp_dir.hpp"
 #include "support/closed_loop_fixtures.hpp"
 
 namespace dobtc {
@@ -52,22 +53,9 @@ class CountingBowl : public PointEvaluator {
   mutable std::atomic<long> calls_{0};
 };
 
-class Journal : public ::testing::Test {
+class Journal : public testing::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::path(::testing::TempDir()) / ("dobtc-journal-" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string P(const std::string& n) const { return (dir_ / n).string(); }
-  static std::string Read(const std::string& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  }
-  fs::path dir_;
+  Journal() : TempDirTest("journal") {}
 };
 
 TEST_F(Journal, RecordsRoundTripBitForBit) {

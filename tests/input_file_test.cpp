@@ -11,6 +11,8 @@
 #include <string>
 
 #include <gtest/gtest.h>
+
+#include "support/temp_dir.hpp"
 #include <nlohmann/json.hpp>
 
 #include "dobtc/errors.hpp"
@@ -23,30 +25,14 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class InputFiles : public ::testing::Test {
+class InputFiles : public testing::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::path(::testing::TempDir()) / ("dobtc-input-" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
+  InputFiles() : TempDirTest("input") {}
   std::string Write(const std::string& name, const std::string& text) {
-    const std::string p = (dir_ / name).string();
+    const std::string p = P(name);
     std::ofstream(p, std::ios::binary) << text;
     return p;
   }
-  /// The message of the InputError `f` throws ("" if none).
-  template <typename F>
-  static std::string ErrorOf(F f) {
-    try {
-      f();
-    } catch (const InputError& e) {
-      return e.what();
-    }
-    return "";
-  }
-  fs::path dir_;
 };
 
 TEST_F(InputFiles, ReadsAWholeSmallFile) {

@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "support/temp_dir.hpp"
 #include "support/cli_runner.hpp"
 
 namespace dobtc {
@@ -22,26 +23,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class TuneCliRun : public ::testing::Test {
+class TuneCliRun : public testing::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::path(::testing::TempDir()) / ("dobtc-tunecli-" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string P(const std::string& n) const { return (dir_ / n).string(); }
-  static std::string Read(const std::string& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  }
-  static std::set<std::string> Names(const std::string& d) {
-    std::set<std::string> out;
-    for (const auto& e : fs::directory_iterator(d)) out.insert(e.path().filename().string());
-    return out;
-  }
+  TuneCliRun() : TempDirTest("tunecli") {}
   /// The state a kill may leave: DIR absent, or a complete set (gains.json iff feasible).
   void ExpectNoOrCompleteSet(const std::string& d, const std::string& what) {
     if (!fs::exists(d)) return;
@@ -54,7 +38,6 @@ class TuneCliRun : public ::testing::Test {
       EXPECT_NO_THROW(nlohmann::json::parse(Read(d + "/gains.json")));
     }
   }
-  fs::path dir_;
 };
 
 /// Starts `tune` in the background, waits (up to 10 min, for slow sanitizer builds) until its

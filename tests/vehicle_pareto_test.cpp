@@ -21,6 +21,7 @@
 #include "dobtc/vehicle_problem.hpp"
 #include "support/cli_runner.hpp"
 #include "support/small_vehicle.hpp"
+#include "support/temp_dir.hpp"
 
 namespace dobtc {
 namespace {
@@ -103,12 +104,7 @@ TEST(VehiclePareto, FrontIsFeasibleNonDominatedAndThreadIndependent) {
   }
 }
 
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::ReadFile;
 
 TEST(VehicleParetoCli, WritesVehicleGainsFormsThatSimulateReads) {
   namespace fs = std::filesystem;

@@ -19,6 +19,7 @@
 #include "dobtc/vehicle_problem.hpp"
 #include "support/cli_runner.hpp"
 #include "support/small_vehicle.hpp"
+#include "support/temp_dir.hpp"
 
 namespace dobtc {
 namespace {
@@ -80,12 +81,7 @@ TEST(VehicleTune, SearchesOnlyListedChannelsAndIsThreadIndependent) {
   EXPECT_LE(runs[0].best.cost, runs[0].baseline.cost);
 }
 
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::ReadFile;
 
 TEST(VehicleTuneCli, WritesTheVehicleGainsFormAndStartsFromChannelRuns) {
   namespace fs = std::filesystem;

@@ -315,10 +315,7 @@ int RunPareto(const ParetoArgs& a) {
       ProgressLine line(a.quiet);
       if (!a.quiet)
         o.progress = [&](const ParetoProgress& pr) {
-          const double eta = pr.evaluations > 0 && pr.budget > pr.evaluations
-                                 ? pr.elapsed * static_cast<double>(pr.budget - pr.evaluations) /
-                                       static_cast<double>(pr.evaluations)
-                                 : 0.0;
+          const double eta = EtaSeconds(pr.evaluations, pr.budget, pr.elapsed);
           char buf[320];
           std::snprintf(buf, sizeof buf,
                         "pareto %s%srung %d/%d %-22s %-8s %6ld/%ld evals  best %-11.5g %6.1f s  "

@@ -55,11 +55,14 @@ void ProgressLine::Show(const std::string& text, double elapsed) {
   }
 }
 
+double EtaSeconds(long done, long budget, double elapsed) {
+  return done > 0 && budget > done
+             ? elapsed * static_cast<double>(budget - done) / static_cast<double>(done)
+             : 0.0;
+}
+
 std::string TuneProgressText(const char* command, const TuneProgress& p) {
-  const double eta = p.evaluations > 0 && p.budget > p.evaluations
-                         ? p.elapsed * static_cast<double>(p.budget - p.evaluations) /
-                               static_cast<double>(p.evaluations)
-                         : 0.0;
+  const double eta = EtaSeconds(p.evaluations, p.budget, p.elapsed);
   char buf[256];
   std::snprintf(buf, sizeof buf,
                 "%s %-10s %6ld/%ld evals  best feasible %-12.6g  %6.1f s  ETA %5.0f s", command,

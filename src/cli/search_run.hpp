@@ -51,6 +51,9 @@ class ProgressLine {
   double last_line_ = -10.0;
 };
 
+/// The remaining time at the rate so far: elapsed (budget - done) / done; 0 before the first
+/// evaluation or once the budget is spent.
+double EtaSeconds(long done, long budget, double elapsed);
 /// "tune isres   1200/3000 evals  best feasible 0.53  12.0 s  ETA 18 s".
 std::string TuneProgressText(const char* command, const TuneProgress& p);
 

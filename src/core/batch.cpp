@@ -10,6 +10,7 @@
 #include "dobtc/metrics_accumulator.hpp"
 #include "dobtc/pack.hpp"
 #include "dobtc/rollout.hpp"
+#include "work_items.hpp"
 
 namespace dobtc {
 namespace {
@@ -73,29 +74,12 @@ std::vector<Metrics> SimulateLanes(const LoopSetup& setup, const std::vector<Gai
         l.disturbance >= static_cast<int>(disturbances.size()))
       throw std::invalid_argument("batch lane index out of range");
   }
-  // Work items: full packs of lanes with equal q, and the few left over as scalar rollouts
-  // (a pack costs about as much as a few scalar rollouts, see the benchmark).
-  constexpr int kMinPackFill = 3;
+  // Work items: packs of lanes with equal q (work_items.hpp).
   std::map<int, std::vector<int>> by_order;
   for (int i = 0; i < static_cast<int>(lanes.size()); ++i)
     by_order[gains[static_cast<std::size_t>(lanes[static_cast<std::size_t>(i)].gains)].Order()]
         .push_back(i);
-  std::vector<std::vector<int>> items;
-  for (auto& [q, members] : by_order) {
-    (void)q;
-    std::size_t pos = 0;
-    while (pos < members.size()) {
-      const std::size_t n = std::min<std::size_t>(kBatchLanes, members.size() - pos);
-      std::vector<int> item(members.begin() + static_cast<long>(pos),
-                            members.begin() + static_cast<long>(pos + n));
-      if (options.force_scalar || static_cast<int>(n) < kMinPackFill) {
-        for (int m : item) items.push_back({m});
-      } else {
-        items.push_back(std::move(item));
-      }
-      pos += n;
-    }
-  }
+  const std::vector<std::vector<int>> items = internal::WorkItems(by_order, options.force_scalar);
 
   std::vector<Metrics> out(lanes.size());
   const int n_items = static_cast<int>(items.size());

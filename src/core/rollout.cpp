@@ -39,13 +39,7 @@ struct RecordingSink {
 
 Metrics SimulateRolloutInto(const LoopSetup& setup, const Gains& gains,
                             const Disturbance& disturbance, double* ring) noexcept {
-  GainsT<double> kg{};
-  kg.delta1 = gains.delta1;
-  kg.delta2 = gains.delta2;
-  kg.K = gains.K;
-  kg.L = gains.L;
-  for (int j = 0; j <= kMaxObserverOrder; ++j)
-    kg.Gamma[j] = j <= gains.Order() ? gains.Gamma[static_cast<std::size_t>(j)] : 0.0;
+  const GainsT<double> kg = KernelGainsOf(gains);
   const DisturbanceCoefficients<double> dist = CoefficientsOf(disturbance);
   MetricsAccumulator<double> metrics(setup.sim);
   RunClosedLoop(setup, kg, gains.Order(), dist, ring, metrics);

@@ -14,6 +14,7 @@
 #include "dobtc/vehicle_metrics.hpp"
 #include "dobtc/vehicle_rollout.hpp"
 #include "dobtc/vehicle_system.hpp"
+#include "work_items.hpp"
 
 namespace dobtc {
 namespace {
@@ -142,9 +143,7 @@ std::vector<VehicleMetrics> SimulateVehicleLanes(const VehicleSetup& setup,
   for (const VehicleParameters& p : plants) ValidateVehicleParameters(p, "plant");
   for (const VehicleGains& g : gains) ValidateVehicleGains(g);
 
-  // Work items: full packs of lanes with equal observer orders and drive, and the few left
-  // over as scalar rollouts (a pack costs about as much as a few scalar rollouts).
-  constexpr int kMinPackFill = 3;
+  // Work items: packs of lanes with equal observer orders and drive (work_items.hpp).
   std::map<GroupKey, std::vector<int>> groups;
   for (int i = 0; i < static_cast<int>(lanes.size()); ++i) {
     const VehicleLane& l = lanes[static_cast<std::size_t>(i)];
@@ -152,22 +151,7 @@ std::vector<VehicleMetrics> SimulateVehicleLanes(const VehicleSetup& setup,
                  gains[static_cast<std::size_t>(l.gains)])]
         .push_back(i);
   }
-  std::vector<std::vector<int>> items;
-  for (auto& [key, members] : groups) {
-    (void)key;
-    std::size_t pos = 0;
-    while (pos < members.size()) {
-      const std::size_t n = std::min<std::size_t>(kBatchLanes, members.size() - pos);
-      std::vector<int> item(members.begin() + static_cast<long>(pos),
-                            members.begin() + static_cast<long>(pos + n));
-      if (options.force_scalar || static_cast<int>(n) < kMinPackFill) {
-        for (int m : item) items.push_back({m});
-      } else {
-        items.push_back(std::move(item));
-      }
-      pos += n;
-    }
-  }
+  const std::vector<std::vector<int>> items = internal::WorkItems(groups, options.force_scalar);
 
   std::vector<VehicleMetrics> out(lanes.size());
   const VehicleModelConstants model = ModelConstantsOf(setup);

@@ -130,14 +130,8 @@ VehicleMetrics SimulateVehicleInto(const VehicleSetup& setup, const VehicleParam
   std::array<GainsT<double>, kVehicleChannels> kg{};
   std::array<int, kVehicleChannels> q{};
   for (std::size_t c = 0; c < kg.size(); ++c) {
-    const Gains& g = gains.channel[c];
-    kg[c].delta1 = g.delta1;
-    kg[c].delta2 = g.delta2;
-    kg[c].K = g.K;
-    kg[c].L = g.L;
-    for (int j = 0; j <= kMaxObserverOrder; ++j)
-      kg[c].Gamma[j] = j <= g.Order() ? g.Gamma[static_cast<std::size_t>(j)] : 0.0;
-    q[c] = g.Order();
+    kg[c] = KernelGainsOf(gains.channel[c]);
+    q[c] = gains.channel[c].Order();
   }
   VehicleMetricsAccumulator<double> metrics(setup.sim);
   RunVehicleLoop(setup, plant, kg, q, scenario, ring, metrics);

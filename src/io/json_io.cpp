@@ -1,5 +1,6 @@
 #include "dobtc/json_io.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <set>
@@ -40,11 +41,8 @@ nlohmann::ordered_json DisturbanceToJson(const Disturbance& d) {
 
 nlohmann::ordered_json GainsToOrderedJson(const Gains& g) {
   nlohmann::ordered_json j;
-  j["delta1"] = g.delta1;
-  j["delta2"] = g.delta2;
-  j["K"] = g.K;
-  j["L"] = g.L;
-  j["Gamma"] = g.Gamma;
+  for (const ScalarGain& k : kScalarGains) j[k.name] = g.*k.member;
+  j[kGammaKey] = g.Gamma;
   return j;
 }
 
@@ -71,12 +69,13 @@ Gains GainsFromJson(const nlohmann::json& j, const std::string& where,
   // Keys are named key_prefix + key ("roll.delta1" in a vehicle gains file).
   const std::string object = key_prefix.empty() ? "" : key_prefix.substr(0, key_prefix.size() - 1);
   if (!j.is_object()) throw InputError(where, 0, object, "gains must be a JSON object");
-  for (auto it = j.begin(); it != j.end(); ++it) {
-    const std::string& k = it.key();
-    if (k != "delta1" && k != "delta2" && k != "K" && k != "L" && k != "Gamma")
-      throw InputError(where, 0, key_prefix + k,
-                       "unknown key (expected delta1, delta2, K, L, Gamma)");
-  }
+  const std::vector<std::string> keys = GainKeys();
+  for (auto it = j.begin(); it != j.end(); ++it)
+    if (std::find(keys.begin(), keys.end(), it.key()) == keys.end()) {
+      std::string list;
+      for (const std::string& k : keys) list += (list.empty() ? "" : ", ") + k;
+      throw InputError(where, 0, key_prefix + it.key(), "unknown key (expected " + list + ")");
+    }
   Gains g;
   auto number = [&](const char* key, double* out) {
     if (!j.contains(key)) throw InputError(where, 0, key_prefix + key, "missing");
@@ -84,13 +83,10 @@ Gains GainsFromJson(const nlohmann::json& j, const std::string& where,
     *out = j[key].get<double>();
     if (!std::isfinite(*out)) throw InputError(where, 0, key_prefix + key, "must be finite");
   };
-  number("delta1", &g.delta1);
-  number("delta2", &g.delta2);
-  number("K", &g.K);
-  number("L", &g.L);
-  const std::string gamma = key_prefix + "Gamma";
-  if (!j.contains("Gamma")) throw InputError(where, 0, gamma, "missing");
-  const auto& G = j["Gamma"];
+  for (const ScalarGain& k : kScalarGains) number(k.name, &(g.*k.member));
+  const std::string gamma = key_prefix + kGammaKey;
+  if (!j.contains(kGammaKey)) throw InputError(where, 0, gamma, "missing");
+  const auto& G = j[kGammaKey];
   if (!G.is_array() || G.empty() || G.size() > static_cast<std::size_t>(kMaxObserverOrder + 1))
     throw InputError(where, 0, gamma,
                      "must be an array of 1.." + std::to_string(kMaxObserverOrder + 1) +

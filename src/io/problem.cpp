@@ -49,14 +49,7 @@ class ProblemParser {
     return root_.SubTable(name, "[" + std::string(name) + "]");
   }
 
-  void ReadName() {
-    if (const auto name = root_.String("name")) {
-      if (name->empty()) root_.Fail("name", "must not be empty");
-      problem_.name = *name;
-    } else {
-      problem_.name = std::filesystem::path(reader_.Source()).stem().string();
-    }
-  }
+  void ReadName() { problem_.name = internal::ReadProblemName(root_); }
 
   void ReadModel() {
     const toml::table* t = SectionTable("model");

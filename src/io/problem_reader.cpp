@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <limits>
 
 #include "dobtc/errors.hpp"
@@ -328,6 +329,14 @@ toml::table ParseToml(const std::string& toml_text, const std::string& source) {
   }
 }
 
+std::string ReadProblemName(const Section& root) {
+  if (const auto name = root.String("name")) {
+    if (name->empty()) root.Fail("name", "must not be empty");
+    return *name;
+  }
+  return std::filesystem::path(root.Reader().Source()).stem().string();
+}
+
 std::string ReadProblemText(const std::string& path) {
   return ReadInputFile(path, "problem file", kMaxProblemFileBytes);
 }
@@ -462,15 +471,12 @@ ScenarioSpec ReadScenario(const Section& s) {
 
 Gains ReadGains(const Section& s) {
   const ValueReader& reader = s.Reader();
-  s.AllowOnly({"delta1", "delta2", "K", "L", "Gamma"});
+  s.AllowOnly(GainKeys());
   Gains g;
-  g.delta1 = s.RequiredNumber("delta1");
-  g.delta2 = s.RequiredNumber("delta2");
-  g.K = s.RequiredNumber("K");
-  g.L = s.RequiredNumber("L");
-  const toml::node* n = s.Find("Gamma");
-  if (!n) s.Fail("Gamma", "missing (required)");
-  const std::string key = s.Key("Gamma");
+  for (const ScalarGain& k : kScalarGains) g.*k.member = s.RequiredNumber(k.name);
+  const toml::node* n = s.Find(kGammaKey);
+  if (!n) s.Fail(kGammaKey, "missing (required)");
+  const std::string key = s.Key(kGammaKey);
   const std::string expected = "an array of 1.." + std::to_string(kMaxObserverOrder + 1) +
                                " numbers (Gamma_0..Gamma_q, observer order q <= " +
                                std::to_string(kMaxObserverOrder) + ")";
@@ -484,7 +490,9 @@ Gains ReadGains(const Section& s) {
 
 SearchSpace ReadSearch(const Section& s, std::size_t q1, const std::string& gamma_of) {
   const ValueReader& reader = s.Reader();
-  s.AllowOnly({"delta1", "delta2", "K", "L", "Gamma", "constraints"});
+  std::vector<std::string> allowed = GainKeys();
+  allowed.emplace_back("constraints");
+  s.AllowOnly(allowed);
   SearchSpace box;
   box.delta1 = s.BoxOf("delta1");
   box.delta2 = s.BoxOf("delta2");

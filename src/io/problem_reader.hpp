@@ -144,6 +144,8 @@ class Section {
 toml::table ParseToml(const std::string& toml_text, const std::string& source);
 /// Reads a whole problem file (InputError if it is a directory or unreadable).
 std::string ReadProblemText(const std::string& path);
+/// The top-level `name` (not empty), or the file's stem when absent.
+std::string ReadProblemName(const Section& root);
 
 /// Section 1's keys of `p` with where they go, in the order the messages list them.
 std::vector<std::pair<const char*, double*>> QuadrotorFields(QuadrotorParameters& p);

@@ -75,14 +75,7 @@ class VehicleParser {
     return root_.SubTable(name, "[" + std::string(name) + "]");
   }
 
-  void ReadName() {
-    if (const auto name = root_.String("name")) {
-      if (name->empty()) root_.Fail("name", "must not be empty");
-      p_.name = *name;
-    } else {
-      p_.name = std::filesystem::path(reader_.Source()).stem().string();
-    }
-  }
+  void ReadName() { p_.name = internal::ReadProblemName(root_); }
 
   /// [model] or [plant]: section 1's keys (> 0; Jr >= 0: no gyroscopic effect is a valid
   /// vehicle), omega_max > 0, motor_tau >= 0.

@@ -50,15 +50,11 @@ Section AlgorithmsSection(Context& ctx) {
             : std::vector<std::string>{"roll-parabolic-sat", "altitude-ramp-sat", "yaw-chirp-sgn"};
   const std::vector<std::uint64_t> seeds = quick ? std::vector<std::uint64_t>{1}
                                                  : std::vector<std::uint64_t>{1, 2, 3};
-  const std::vector<Algorithm> algorithms{Algorithm::kPipeline,     Algorithm::kIsres,
-                                          Algorithm::kAuglagIsres,  Algorithm::kCobyla,
-                                          Algorithm::kAuglagBobyqa, Algorithm::kCeres,
-                                          Algorithm::kRandom};
-  // cobyla, auglag-bobyqa and ceres start from the baseline and draw no random numbers (the
-  // seed only feeds ISRES's population and the random search): one run each.
-  auto deterministic = [](Algorithm a) {
-    return a == Algorithm::kCobyla || a == Algorithm::kAuglagBobyqa || a == Algorithm::kCeres;
-  };
+  std::vector<Algorithm> algorithms;  // every row of the algorithm table (tuner.hpp)
+  for (const AlgorithmInfo& a : Algorithms()) algorithms.push_back(a.algorithm);
+  // The local methods start from the baseline and draw no random numbers (the seed only feeds
+  // ISRES's population and the random search): one run each.
+  auto deterministic = [](Algorithm a) { return Info(a).seed_independent; };
   auto seeds_of = [&](Algorithm a) {
     return deterministic(a) ? std::vector<std::uint64_t>{seeds.front()} : seeds;
   };
@@ -67,14 +63,14 @@ Section AlgorithmsSection(Context& ctx) {
   for (const auto& p : presets) {
     const bool sgn = p.find("-sgn") != std::string::npos;
     for (Algorithm a : algorithms)
-      if (!(sgn && a == Algorithm::kCeres)) total += static_cast<int>(seeds_of(a).size());
+      if (!(sgn && Info(a).needs_smooth_switching)) total += static_cast<int>(seeds_of(a).size());
   }
   int done = 0;
   for (const auto& preset : presets) {
     const Problem problem = LoadProblem(ctx.PaperPreset(preset));
     const bool smooth = problem.sim.switch_function != SwitchFunction::kSgn;
     for (Algorithm a : algorithms) {
-      if (a == Algorithm::kCeres && !smooth) continue;  // ceres needs sat/tanh
+      if (Info(a).needs_smooth_switching && !smooth) continue;  // ceres needs sat/tanh
       for (std::uint64_t seed : seeds_of(a)) {
         ctx.Progress(5, "algorithms: " + std::string(ToString(a)) + " on " + preset + ", seed " +
                             std::to_string(seed) + " (" + std::to_string(++done) + "/" +
@@ -252,13 +248,13 @@ Section AlgorithmsSection(Context& ctx) {
     int n_timed = 0, k = 0;
     for (const auto& p : presets)
       for (Algorithm a : algorithms)
-        if (!(a == Algorithm::kCeres && p.find("-sgn") != std::string::npos))
+        if (!(Info(a).needs_smooth_switching && p.find("-sgn") != std::string::npos))
           n_timed += static_cast<int>(limits.size());
     for (const auto& preset : presets) {
       const Problem problem = LoadProblem(ctx.PaperPreset(preset));
       const bool smooth = problem.sim.switch_function != SwitchFunction::kSgn;
       for (Algorithm a : algorithms) {
-        if (a == Algorithm::kCeres && !smooth) continue;
+        if (Info(a).needs_smooth_switching && !smooth) continue;
         for (double limit : limits) {
           ctx.Progress(5, "equal time: " + std::string(ToString(a)) + " on " + preset + ", " +
                               Fixed(limit, 1) + " s (" + std::to_string(++k) + "/" +

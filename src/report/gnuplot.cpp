@@ -26,17 +26,6 @@ std::string ShQuote(const std::string& s) {
   return out + "'";
 }
 
-/// Runs a shell command, returns (exit status, combined output).
-std::pair<int, std::string> Capture(const std::string& cmd) {
-  std::string out;
-  std::FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
-  if (!p) return {-1, "popen failed"};
-  char buf[512];
-  while (std::fgets(buf, sizeof buf, p)) out += buf;
-  const int st = ::pclose(p);
-  const int rc = (st != -1 && WIFEXITED(st)) ? WEXITSTATUS(st) : -1;
-  return {rc, out};
-}
 
 std::string FirstLine(const std::string& s) {
   std::string line = s.substr(0, s.find('\n'));
@@ -62,7 +51,7 @@ Context::Context(const BenchOptions& options, int total_sections)
   if (!options_.progress)
     options_.progress = [](const std::string& line) { std::cerr << line << std::endl; };
   const std::string gp = ShQuote(options_.gnuplot);
-  auto [rc, version] = Capture(gp + " --version");
+  auto [rc, version] = RunCommand(gp + " --version", true);
   if (rc != 0) {
     gnuplot_problem_ = "gnuplot not found (`" + options_.gnuplot +
                        " --version` failed: " + FirstLine(version) +
@@ -70,7 +59,7 @@ Context::Context(const BenchOptions& options, int total_sections)
     return;
   }
   gnuplot_version_ = FirstLine(version);
-  auto [rc2, msg] = Capture(gp + " -e " + ShQuote("set terminal pngcairo"));
+  auto [rc2, msg] = RunCommand(gp + " -e " + ShQuote("set terminal pngcairo"), true);
   if (rc2 != 0 || msg.find("unknown") != std::string::npos) {
     gnuplot_problem_ = gnuplot_version_ + " has no pngcairo terminal (" + FirstLine(msg) + ")";
     return;
@@ -106,8 +95,8 @@ std::string Context::Plot(const std::string& name, const std::string& title,
     return md + "\n*(plot not rendered: " + gnuplot_problem_ + ")*\n";
   }
   const fs::path dir(Dir());
-  const auto [rc, log] = Capture("cd " + ShQuote(Dir()) + " && " + ShQuote(options_.gnuplot) +
-                                 " " + ShQuote(name + ".gp"));
+  const auto [rc, log] = RunCommand("cd " + ShQuote(Dir()) + " && " + ShQuote(options_.gnuplot) +
+                                 " " + ShQuote(name + ".gp"), true);
   std::error_code ec;
   const auto size = fs::file_size(dir / tmp, ec);
   if (rc != 0 || ec || size == 0) {

@@ -130,15 +130,6 @@ Measurement MeasureOne(const std::string& group, const std::string& path, const 
   return m;
 }
 
-/// The 1-, 5- and 15-minute load averages (/proc/loadavg), or "unknown".
-std::string LoadAverage() {
-  std::FILE* f = std::fopen("/proc/loadavg", "r");
-  if (!f) return "unknown";
-  double a = 0, b = 0, c = 0;
-  const int n = std::fscanf(f, "%lf %lf %lf", &a, &b, &c);
-  std::fclose(f);
-  return n == 3 ? Fixed(a, 2) + ", " + Fixed(b, 2) + ", " + Fixed(c, 2) : "unknown";
-}
 
 double RelDiff(double a, double b) {
   const double s = std::max(std::abs(a), std::abs(b));

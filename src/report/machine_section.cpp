@@ -1,7 +1,9 @@
-// Section 7: machine and build. The compiler, build type and flags come from CMake as compile
+// Section 8: machine and build; and the machine facts other sections use (RunCommand,
+// LoadAverage). The compiler, build type and flags come from CMake as compile
 // definitions of this file (CMakeLists.txt, set_source_files_properties).
 
 #include <sys/utsname.h>
+#include <sys/wait.h>
 
 #include <cstdio>
 #include <ctime>
@@ -25,19 +27,32 @@
 #endif
 
 namespace dobtc::report {
-namespace {
 
-std::string Run(const std::string& cmd, bool* ok = nullptr) {
+std::pair<int, std::string> RunCommand(const std::string& cmd, bool merge_stderr) {
   std::string out;
-  std::FILE* p = ::popen((cmd + " 2>/dev/null").c_str(), "r");
-  if (!p) {
-    if (ok) *ok = false;
-    return out;
-  }
-  char buf[256];
+  std::FILE* p = ::popen((cmd + (merge_stderr ? " 2>&1" : " 2>/dev/null")).c_str(), "r");
+  if (!p) return {-1, "popen failed"};
+  char buf[512];
   while (std::fgets(buf, sizeof buf, p)) out += buf;
   const int st = ::pclose(p);
-  if (ok) *ok = (st == 0);
+  return {(st != -1 && WIFEXITED(st)) ? WEXITSTATUS(st) : -1, out};
+}
+
+std::string LoadAverage() {
+  std::FILE* f = std::fopen("/proc/loadavg", "r");
+  if (!f) return "unknown";
+  double a = 0, b = 0, c = 0;
+  const int n = std::fscanf(f, "%lf %lf %lf", &a, &b, &c);
+  std::fclose(f);
+  return n == 3 ? Fixed(a, 2) + ", " + Fixed(b, 2) + ", " + Fixed(c, 2) : "unknown";
+}
+
+namespace {
+
+/// RunCommand's output with trailing newlines and blanks cut; *ok = exit status 0.
+std::string Run(const std::string& cmd, bool* ok = nullptr) {
+  auto [rc, out] = RunCommand(cmd, /*merge_stderr=*/false);
+  if (ok) *ok = rc == 0;
   while (!out.empty() && (out.back() == '\n' || out.back() == ' ')) out.pop_back();
   return out;
 }

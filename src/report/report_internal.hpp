@@ -82,6 +82,11 @@ Section MachineSection(Context& ctx,
 /// `git rev-parse --short HEAD` in the working directory ("unknown" if it fails), with
 /// " (+ uncommitted changes)" when `git status --porcelain` lists tracked changes.
 std::string GitCommit();
+/// Runs a shell command; returns (exit status, -1 if it could not run, and its stdout, with
+/// stderr merged in if `merge_stderr`, else dropped). The report's one popen.
+std::pair<int, std::string> RunCommand(const std::string& cmd, bool merge_stderr);
+/// The 1-, 5- and 15-minute load averages (/proc/loadavg), or "unknown".
+std::string LoadAverage();
 /// The current UTC time, ISO 8601.
 std::string UtcNow();
 

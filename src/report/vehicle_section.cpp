@@ -33,15 +33,6 @@ constexpr int kSection = 7;
 
 std::string ChannelName(int c) { return std::string(ToString(kVehicleChannelOrder[c])); }
 
-/// The 1-, 5- and 15-minute load averages (/proc/loadavg), or "unknown".
-std::string LoadAverage() {
-  std::FILE* f = std::fopen("/proc/loadavg", "r");
-  if (!f) return "unknown";
-  double a = 0, b = 0, c = 0;
-  const int n = std::fscanf(f, "%lf %lf %lf", &a, &b, &c);
-  std::fclose(f);
-  return n == 3 ? Fixed(a, 2) + ", " + Fixed(b, 2) + ", " + Fixed(c, 2) : "unknown";
-}
 
 std::string Percent(double frac, int decimals = 1) { return Fixed(100.0 * frac, decimals) + "%"; }
 

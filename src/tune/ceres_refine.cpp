@@ -33,11 +33,11 @@ std::vector<double> GainsToTheta(const Gains& g, const Reparameterization& r) {
   th[2] = r.K_from_L ? safe_log(g.K - c3, c3) : safe_log(g.K, 1.0);
   double sum_sq = 0.0;
   for (int j = 1; j <= g.Order(); ++j) {
-    th[static_cast<std::size_t>(4 + j)] = safe_log(g.Gamma[static_cast<std::size_t>(j)], 1.0);
-    const double gj = std::exp(th[static_cast<std::size_t>(4 + j)]);
+    th[static_cast<std::size_t>(kGammaIndex + j)] = safe_log(g.Gamma[static_cast<std::size_t>(j)], 1.0);
+    const double gj = std::exp(th[static_cast<std::size_t>(kGammaIndex + j)]);
     sum_sq += gj * gj;
   }
-  th[4] = r.Gamma0_from_rest ? safe_log(g.Gamma[0] - sum_sq - 0.5, sum_sq + 0.5)
+  th[kGammaIndex] = r.Gamma0_from_rest ? safe_log(g.Gamma[0] - sum_sq - 0.5, sum_sq + 0.5)
                              : safe_log(g.Gamma[0], 1.0);
   return th;
 }
@@ -181,7 +181,7 @@ bool RunCeresStage(TuneContext& ctx, const Gains& start, long max_evals, Trace& 
   Reparameterization rp;
   const bool paper = p.search.constraints == ConstraintSet::kPaper;
   rp.K_from_L = paper && vary[2];
-  rp.Gamma0_from_rest = paper && vary[4];
+  rp.Gamma0_from_rest = paper && vary[kGammaIndex];
   std::vector<double> theta = GainsToTheta(start, rp);
 
   // Objective weights: tracking (ISE, IAE, ITAE, ss_err) and estimation (est_rms).

@@ -75,8 +75,8 @@ bool ParseRecord(const char* s, Evaluation* e) {
   e->design.assign(static_cast<std::size_t>(channels), Gains{});
   for (std::size_t c = 0; c < e->design.size(); ++c) {
     Gains& g = e->design[c];
-    for (double* x : {&g.delta1, &g.delta2, &g.K, &g.L})
-      if (!number(x)) return false;
+    for (const ScalarGain& k : kScalarGains)
+      if (!number(&(g.*k.member))) return false;
     g.Gamma.assign(static_cast<std::size_t>(gammas[c]), 0.0);
     for (double& x : g.Gamma)
       if (!number(&x)) return false;
@@ -100,7 +100,7 @@ bool ParseRecord(const char* s, Evaluation* e) {
 std::vector<double> PointOf(const Design& design) {
   std::vector<double> p;
   for (const Gains& g : design) {
-    p.insert(p.end(), {g.delta1, g.delta2, g.K, g.L});
+    for (const ScalarGain& k : kScalarGains) p.push_back(g.*k.member);
     p.insert(p.end(), g.Gamma.begin(), g.Gamma.end());
   }
   return p;

@@ -86,8 +86,12 @@ nlopt::algorithm Primary(Algorithm a) {
     case Algorithm::kAuglagIsres: return nlopt::AUGLAG;
     case Algorithm::kCobyla: return nlopt::LN_COBYLA;
     case Algorithm::kAuglagBobyqa: return nlopt::AUGLAG;
-    default: return nlopt::LN_COBYLA;
+    case Algorithm::kPipeline:
+    case Algorithm::kCeres:
+    case Algorithm::kRandom: break;  // not NLopt algorithms: a caller's bug
   }
+  throw std::logic_error("RunNloptInstances: " + std::string(ToString(a)) +
+                         " is not an NLopt algorithm");
 }
 
 }  // namespace

@@ -36,33 +36,15 @@ void SearchSpace01::AddChannel(const std::string& prefix, int channel, const Sea
     p.log = p.lo > 0.0 && p.hi / p.lo >= kLogSpanRatio;
     if (p.hi > p.lo) params_.push_back(p);  // a point box is a fixed gain
   };
-  add("delta1", 0, s.delta1);
-  add("delta2", 1, s.delta2);
-  add("K", 2, s.K);
-  add("L", 3, s.L);
+  const std::optional<Box>* scalar[] = {&s.delta1, &s.delta2, &s.K, &s.L};  // kScalarGains' order
+  for (int i = 0; i < kGammaIndex; ++i) add(GainName(i), i, *scalar[i]);
   for (std::size_t j = 0; j < s.Gamma.size() && static_cast<int>(j) <= baseline.Order(); ++j)
-    add("Gamma" + std::to_string(j), 4 + static_cast<int>(j), s.Gamma[j]);
+    add(GainName(kGammaIndex + static_cast<int>(j)), kGammaIndex + static_cast<int>(j), s.Gamma[j]);
 }
 
-double SearchSpace01::Get(const Gains& g, int index) {
-  switch (index) {
-    case 0: return g.delta1;
-    case 1: return g.delta2;
-    case 2: return g.K;
-    case 3: return g.L;
-    default: return g.Gamma.at(static_cast<std::size_t>(index - 4));
-  }
-}
+double SearchSpace01::Get(const Gains& g, int index) { return GainAt(g, index); }
 
-void SearchSpace01::Set(Gains& g, int index, double v) {
-  switch (index) {
-    case 0: g.delta1 = v; break;
-    case 1: g.delta2 = v; break;
-    case 2: g.K = v; break;
-    case 3: g.L = v; break;
-    default: g.Gamma.at(static_cast<std::size_t>(index - 4)) = v;
-  }
-}
+void SearchSpace01::Set(Gains& g, int index, double v) { GainAt(g, index) = v; }
 
 Design SearchSpace01::ToDesign(const std::vector<double>& u) const {
   if (u.size() != params_.size()) throw std::invalid_argument("search point has wrong size");

@@ -16,24 +16,6 @@
 namespace dobtc {
 namespace {
 
-struct AlgorithmName {
-  Algorithm algorithm;
-  std::string_view name;
-  std::string_view help;
-};
-constexpr std::array<AlgorithmName, 7> kAlgorithms{{
-    {Algorithm::kPipeline, "pipeline",
-     "isres (1/3 of the budget) -> cobyla from the best points -> ceres (sat/tanh)"},
-    {Algorithm::kIsres, "isres", "NLopt GN_ISRES: global, constraints by stochastic ranking"},
-    {Algorithm::kAuglagIsres, "auglag-isres",
-     "NLopt AUGLAG (augmented Lagrangian) around GN_ISRES: global"},
-    {Algorithm::kCobyla, "cobyla", "NLopt LN_COBYLA from the baseline: local, constrained"},
-    {Algorithm::kAuglagBobyqa, "auglag-bobyqa", "NLopt AUGLAG around LN_BOBYQA: local"},
-    {Algorithm::kCeres, "ceres",
-     "Ceres least-squares refinement from the baseline, AutoDiff through the kernel (sat/tanh)"},
-    {Algorithm::kRandom, "random", "uniform random search in the boxes (a yardstick)"},
-}};
-
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // The pipeline's global stage gets 1/kGlobalShare of the budget (and of the time limit), the
@@ -107,24 +89,48 @@ int IsresPopulation(int n, long evals) {
 
 }  // namespace
 
-std::string_view ToString(Algorithm a) {
-  for (const auto& n : kAlgorithms)
-    if (n.algorithm == a) return n.name;
-  return "?";
+const std::vector<AlgorithmInfo>& Algorithms() {
+  static const std::vector<AlgorithmInfo> table{
+      {Algorithm::kPipeline, "pipeline",
+       "isres (1/3 of the budget) -> cobyla from the best points -> ceres (sat/tanh)", false,
+       false},
+      {Algorithm::kIsres, "isres", "NLopt GN_ISRES: global, constraints by stochastic ranking",
+       false, false},
+      {Algorithm::kAuglagIsres, "auglag-isres",
+       "NLopt AUGLAG (augmented Lagrangian) around GN_ISRES: global", false, false},
+      {Algorithm::kCobyla, "cobyla", "NLopt LN_COBYLA from the baseline: local, constrained", true,
+       false},
+      {Algorithm::kAuglagBobyqa, "auglag-bobyqa", "NLopt AUGLAG around LN_BOBYQA: local", true,
+       false},
+      {Algorithm::kCeres, "ceres",
+       "Ceres least-squares refinement from the baseline, AutoDiff through the kernel (sat/tanh)",
+       true, true},
+      {Algorithm::kRandom, "random", "uniform random search in the boxes (a yardstick)", false,
+       false},
+  };
+  return table;
 }
+
+const AlgorithmInfo& Info(Algorithm a) {
+  for (const AlgorithmInfo& n : Algorithms())
+    if (n.algorithm == a) return n;
+  throw std::logic_error("an Algorithm without a row in Algorithms()");
+}
+
+std::string_view ToString(Algorithm a) { return Info(a).name; }
 std::optional<Algorithm> AlgorithmFromString(std::string_view s) {
-  for (const auto& n : kAlgorithms)
+  for (const AlgorithmInfo& n : Algorithms())
     if (n.name == s) return n.algorithm;
   return std::nullopt;
 }
 std::string AlgorithmNames() {
   std::string out;
-  for (const auto& n : kAlgorithms) out += (out.empty() ? "" : ", ") + std::string(n.name);
+  for (const AlgorithmInfo& n : Algorithms()) out += (out.empty() ? "" : ", ") + std::string(n.name);
   return out;
 }
 std::string AlgorithmHelp() {
   std::string out;
-  for (const auto& n : kAlgorithms)
+  for (const AlgorithmInfo& n : Algorithms())
     out += "  " + std::string(n.name) + std::string(16 - n.name.size(), ' ') +
            std::string(n.help) + "\n";
   return out;
@@ -218,7 +224,7 @@ void CheckTuneInputs(const Problem& problem, const TuneOptions& options) {
   if (space.Dimension() == 0)
     throw InputError(problem.path, 0, "[search]",
                      "nothing to search: give at least one gain a [lo, hi] box");
-  if (options.algorithm == Algorithm::kCeres && problem.sim.switch_function == SwitchFunction::kSgn)
+  if (Info(options.algorithm).needs_smooth_switching && problem.sim.switch_function == SwitchFunction::kSgn)
     throw InputError(problem.path, 0, "[simulation] switch",
                      "the ceres algorithm needs smooth switching (sat or tanh), not sgn");
 }

@@ -20,6 +20,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "dobtc/design.hpp"
@@ -38,6 +39,20 @@ enum class Algorithm {
   kCeres,         ///< Ceres least-squares refinement from the baseline (sat/tanh only)
   kRandom,        ///< uniform random search in the boxes (a yardstick)
 };
+/// The algorithm table, one row per algorithm, in the order help lists them: adding an
+/// algorithm is its enum value, its row here (tuner.cpp) and its case in TuneDesign's dispatch
+/// (the compiler warns about a missing case: no default). The report and the CLI read the rows.
+struct AlgorithmInfo {
+  Algorithm algorithm;
+  std::string_view name;
+  std::string_view help;
+  /// Starts from the baseline and draws no random number: every seed gives the same run.
+  bool seed_independent;
+  /// Needs smooth switching (sat or tanh): the Ceres stage differentiates through the loop.
+  bool needs_smooth_switching;
+};
+const std::vector<AlgorithmInfo>& Algorithms();
+const AlgorithmInfo& Info(Algorithm a);
 std::string_view ToString(Algorithm a);
 std::optional<Algorithm> AlgorithmFromString(std::string_view s);
 /// The names, comma-separated, for one-line messages.
