@@ -152,6 +152,22 @@ TEST(VehicleCli, CheckReportsPerChannelCriteriaC6AndTheAltitudeSign) {
   EXPECT_EQ(j["all_hold"], true);
 }
 
+TEST(VehicleCli, CheckSaysAPlantOmegaMaxHasNoEffect) {
+  // SPEC 10 clips at [model] omega_max; a [plant] omega_max that differs is accepted (it is a
+  // key of both tables) but does nothing, and check says so, in the text and the JSON.
+  TempDir dir;
+  std::ofstream(dir / "p.toml") << ReadFile("tests/support/vehicle/small.toml")
+                                << "\n[plant]\nomega_max = 500.0\n";
+  const auto r = RunCli("check " + (dir / "p.toml") + " --json " + (dir / "c.json"));
+  EXPECT_NE(r.output.find("[plant] omega_max = 500 rad/s has no effect"), std::string::npos)
+      << r.output;
+  const nlohmann::json j = nlohmann::json::parse(ReadFile(dir / "c.json"));
+  EXPECT_NE(j["vehicle"]["plant_omega_max"].get<std::string>().find("has no effect"),
+            std::string::npos);
+  const auto plain = RunCli("check tests/support/vehicle/small.toml");
+  EXPECT_EQ(plain.output.find("has no effect"), std::string::npos) << plain.output;
+}
+
 TEST(VehicleCli, CheckOfThePapersGainsFailsWithStatusOne) {
   // Table 2-5's K = 25 rows fail C3 (SPEC 7): exit 1, and the climb is said to be one.
   const auto r = RunCli("check problems/vehicle/paper-parabolic-sat.toml");

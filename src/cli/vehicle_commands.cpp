@@ -249,6 +249,15 @@ std::string GainsLine(const Gains& g) {
   return s + "]";
 }
 
+/// SPEC 10 clips the rotors at [model] omega_max (the controller's allocation): a [plant]
+/// omega_max that differs has no effect, which a user who wrote it should be told.
+std::string PlantOmegaMaxNote(const VehicleProblem& p) {
+  if (p.plant.omega_max == p.setup.model.omega_max) return "";
+  return "[plant] omega_max = " + Num(p.plant.omega_max) + " rad/s has no effect: SPEC 10 clips "
+         "the rotor commands at [model] omega_max = " + Num(p.setup.model.omega_max) +
+         " rad/s (the controller's own allocation limit)";
+}
+
 nlohmann::ordered_json CheckJson(const VehicleProblem& p, const VehicleGains& g,
                                  const VehicleStabilityReport& r) {
   nlohmann::ordered_json j;
@@ -271,6 +280,7 @@ nlohmann::ordered_json CheckJson(const VehicleProblem& p, const VehicleGains& g,
   v["rotor_sat_frac"] = {{"mean", r.draws.rotor_sat_mean}, {"worst", r.draws.rotor_sat_worst}};
   v["omega_peak"] = {{"mean", r.draws.omega_peak_mean}, {"worst", r.draws.omega_peak_worst}};
   v["altitude_reference"] = r.altitude_note;
+  if (const std::string n = PlantOmegaMaxNote(p); !n.empty()) v["plant_omega_max"] = n;
   j["all_hold"] = r.AllHold();
   return j;
 }
@@ -294,6 +304,7 @@ std::string CheckTable(const VehicleProblem& p, const VehicleGains& g,
          Num(r.draws.omega_peak_worst, "%.1f") + " rad/s (omega_max " +
          Num(p.setup.model.omega_max) + ")\n";
   out += "    note: " + r.altitude_note + "\n";
+  if (const std::string n = PlantOmegaMaxNote(p); !n.empty()) out += "    note: " + n + "\n";
   out += failed.empty() ? "  all criteria hold\n" : "  FAILS: " + failed + "\n";
   return out;
 }
