@@ -85,7 +85,8 @@ TEST(VehicleKernel, ReproducesTheIndependentImplementation) {
   ASSERT_EQ(cases["cases"].size(), 3u);
   constexpr double kRel = 1e-9;
   int checked = 0;
-  for (const auto& [name, c] : cases["cases"].items()) {
+  for (const auto& [case_key, c] : cases["cases"].items()) {
+    const std::string name = case_key;  // a lambda below uses it (C++17: no binding captures)
     const testing::VehicleCase vc = testing::VehicleCaseFromToml(c["toml"]);
     const VehicleMetrics m = SimulateVehicle(vc.setup, vc.plant, vc.gains, vc.scenario);
     const auto& e = c["expected"];
