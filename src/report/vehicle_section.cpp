@@ -18,6 +18,7 @@
 #include "dobtc/batch.hpp"
 #include "dobtc/format.hpp"
 #include "dobtc/problem.hpp"
+#include "dobtc/rollout.hpp"
 #include "dobtc/tuner.hpp"
 #include "dobtc/vehicle_json.hpp"
 #include "dobtc/vehicle_objective.hpp"
@@ -35,6 +36,11 @@ std::string ChannelName(int c) { return std::string(ToString(kVehicleChannelOrde
 
 
 std::string Percent(double frac, int decimals = 1) { return Fixed(100.0 * frac, decimals) + "%"; }
+
+/// The per-channel budget of the decoupled comparison: an equal share of the total.
+long PerChannelBudget(long budget, std::size_t channels) {
+  return std::max(1L, budget / static_cast<long>(std::max<std::size_t>(1, channels)));
+}
 
 // ---- (a) throughput ---------------------------------------------------------------------------
 
@@ -466,6 +472,67 @@ Section VehicleSection(Context& ctx) {
                         {"rows", rows}};
   }
 
+  // ---- (b2) one rollout seen whole: the paper's gains on the vehicle vs decoupled ---------------
+  {
+    const std::string stem = "paper-parabolic-sat";
+    ctx.Progress(kSection, "vehicle: trajectory of " + stem + ", vehicle vs decoupled");
+    const VehicleProblem p = LoadVehicleProblem(ctx.VehicleProblemPath(stem));
+    const long stride = std::max(1L, p.setup.sim.Steps() / (quick ? 500 : 2000));
+    std::vector<VehicleTrajectoryPoint> vt;
+    SimulateVehicleTrajectory(p, p.baseline, 0, 0, stride, &vt);
+    std::array<std::vector<TrajectoryPoint>, 2> dt;  // roll, pitch decoupled
+    for (int c = 0; c < 2; ++c) {
+      const Problem view = p.ChannelView(c);
+      RolloutOptions ro;
+      ro.trajectory = &dt[static_cast<std::size_t>(c)];
+      ro.trajectory_stride = stride;
+      SimulateRollout(view.Setup(), view.baseline, view.scenarios.front(), ro);
+    }
+    std::ostringstream dat;
+    dat << "# t roll pitch U_phi U_theta w1 w2 w3 w4 | decoupled: roll pitch U_phi U_theta\n";
+    const std::size_t n = std::min({vt.size(), dt[0].size(), dt[1].size()});
+    for (std::size_t i = 0; i < n; ++i) {
+      const VehicleTrajectoryPoint& v = vt[i];
+      dat << Fmt(v.t, 8) << " " << Fmt(v.x[0], 8) << " " << Fmt(v.x[2], 8) << " " << Fmt(v.U[0], 8)
+          << " " << Fmt(v.U[1], 8);
+      for (double w : v.omega) dat << " " << Fmt(w, 8);
+      dat << " " << Fmt(dt[0][i].xa, 8) << " " << Fmt(dt[1][i].xa, 8) << " " << Fmt(dt[0][i].U, 8)
+          << " " << Fmt(dt[1][i].U, 8) << "\n";
+    }
+    ctx.Write("vehicle_trajectory.dat", dat.str());
+    const std::string omax = Fmt(p.setup.model.omega_max, 6);
+    md << "### One rollout seen whole\n\n"
+       << "`" << stem << "` (scenario 1, the nominal plant), every " << stride
+       << "th sample: the attitude, the roll and pitch commands, and the four rotor speeds on the "
+          "vehicle, against the same channels alone (decoupled, the paper's setting). Decoupled, "
+          "the commands are whatever the laws ask; on the vehicle the rotors sit at their limit "
+          "(omega_max = "
+       << omax << " rad/s) and the attitude leaves the reference.\n\n"
+       << ctx.Plot("vehicle_trajectory", "The paper's gains on the vehicle vs decoupled",
+                   "set multiplot layout 3,1 title " +
+                       GpQuote(stem + ": the paper's gains on the vehicle (solid) vs decoupled (dashed)") +
+                       "\nset grid\nset key outside right\nset xlabel 't [s]'\n"
+                       "set ylabel 'angle [rad]'\n"
+                       "plot 'vehicle_trajectory.dat' using 1:2 with lines lw 2 title 'roll', "
+                       "'' using 1:3 with lines lw 2 title 'pitch', "
+                       "'' using 1:10 with lines dt 2 lw 2 title 'roll, decoupled', "
+                       "'' using 1:11 with lines dt 2 lw 2 title 'pitch, decoupled'\n"
+                       "set ylabel 'U [N m]'\n"
+                       "plot 'vehicle_trajectory.dat' using 1:4 with lines lw 2 title 'U_phi', "
+                       "'' using 1:5 with lines lw 2 title 'U_theta', "
+                       "'' using 1:12 with lines dt 2 lw 2 title 'U_phi, decoupled', "
+                       "'' using 1:13 with lines dt 2 lw 2 title 'U_theta, decoupled'\n"
+                       "set ylabel 'rotor speed [rad/s]'\nset yrange [0:" +
+                       Fmt(1.1 * p.setup.model.omega_max, 6) + "]\n"
+                       "plot 'vehicle_trajectory.dat' using 1:6 with lines title 'Omega_1', "
+                       "'' using 1:7 with lines title 'Omega_2', '' using 1:8 with lines title "
+                       "'Omega_3', '' using 1:9 with lines title 'Omega_4', " +
+                       omax + " with lines dt 3 lc rgb 'black' title 'omega_max'\n"
+                       "unset multiplot\n",
+                   900, 900)
+       << "\n";
+  }
+
   // ---- (c) robust tuning ----------------------------------------------------------------------
   const long budget = quick ? 150 : 600;
   const VehicleProblem rp = LoadVehicleProblem(ctx.VehicleProblemPath("robust-hover-turn"));
@@ -599,6 +666,59 @@ Section VehicleSection(Context& ctx) {
                    800, 400)
        << "\n";
   }
+  // ---- (c2) tuned decoupled, then flown on the vehicle --------------------------------------
+  {
+    // Each searched channel tuned alone on its decoupled view (SPEC 8: the nominal model, no
+    // coupling, no rotors, no plant draws), with an equal share of the same total budget; the
+    // channels then fly together on the vehicle over every scenario x plant.
+    std::vector<int> searched;
+    for (int c = 0; c < kVehicleChannels; ++c)
+      if (rp.search[c]) searched.push_back(c);
+    VehicleGains decoupled = rp.baseline;
+    long spent = 0;
+    double wall = 0;
+    for (int c : searched) {
+      ctx.Progress(kSection, "vehicle: tuning " + ChannelName(c) + " decoupled");
+      TuneOptions co = opt;
+      co.budget = PerChannelBudget(budget, searched.size());
+      const TuneSummary cs = Tune(rp.ChannelView(c), co);
+      if (cs.found_feasible) decoupled.channel[c] = cs.best.design.front();
+      spent += cs.evaluations;
+      wall += cs.wall_time;
+    }
+    const Evaluation de = evaluator.Evaluate(ToDesign(decoupled));
+    const std::vector<VehicleMetrics> runs = SimulateVehicleProblem(rp, {decoupled}, threads);
+    const VehicleDrawSummary dd = SummariseDraws(runs);
+    md << "### Tuned decoupled vs tuned on the vehicle\n\n"
+       << "The same channels tuned the paper's way instead: each searched channel alone on its "
+          "decoupled view (the nominal model, no coupling, no rotors, no plant draws; its own "
+          "[objective] and constraints), with a budget of " << PerChannelBudget(budget, searched.size())
+       << " evaluations each (" << spent << " used in all: local stages stop at convergence; "
+       << Fixed(wall, 1) << " s), then all flown together on the vehicle over the same " << dd.rollouts
+       << " rollouts and scored by the vehicle objective.\n\n";
+    Table t({"on the vehicle (every scenario x plant)", "baseline", "tuned decoupled",
+             "tuned on the vehicle"},
+            "lrrr");
+    t.Add({"cost / baseline cost", "1", Fixed(de.cost / ts.baseline.cost, 3),
+           Fixed(ts.best.cost / ts.baseline.cost, 3)});
+    t.Add({"feasible (vehicle constraints)", ts.baseline.feasible ? "yes" : "no",
+           de.feasible ? "yes" : "no (" + Violated(de, evaluator.ConstraintNames()) + ")",
+           ts.found_feasible ? "yes" : "no"});
+    t.Add({"rollouts breaking C6", std::to_string(dbase.c6_broken), std::to_string(dd.c6_broken),
+           std::to_string(dtuned.c6_broken)});
+    t.Add({"rollouts diverged", std::to_string(dbase.diverged), std::to_string(dd.diverged),
+           std::to_string(dtuned.diverged)});
+    t.Add({"rotor_sat_frac mean", Percent(dbase.rotor_sat_mean, 2), Percent(dd.rotor_sat_mean, 2),
+           Percent(dtuned.rotor_sat_mean, 2)});
+    t.Add({"worst max(abs(roll), abs(pitch)) [rad]", Fmt(dbase.attitude_worst, 3),
+           Fmt(dd.attitude_worst, 3), Fmt(dtuned.attitude_worst, 3)});
+    md << t.Markdown() << "\n";
+    h["decoupled_tuning"] = {{"objective_ratio", Num(de.cost / ts.baseline.cost)},
+                             {"feasible", de.feasible},
+                             {"c6_broken", dd.c6_broken},
+                             {"evaluations", spent}};
+  }
+
   h["tuning"] = {{"problem", rp.name},
                  {"budget", budget},
                  {"objective_ratio", Num(ratio)},
