@@ -35,6 +35,15 @@
 namespace dobtc::cli {
 namespace {
 
+/// Every algorithm of the table (tuner.hpp) with its one-line description, for --help.
+std::string AlgorithmHelp() {
+  std::string out;
+  for (const AlgorithmInfo& n : Algorithms())
+    out += "  " + std::string(n.name) + std::string(16 - n.name.size(), ' ') +
+           std::string(n.help) + "\n";
+  return out;
+}
+
 /// Largest --budget: a billion evaluations is decades of simulation; more is a typo.
 constexpr long kMaxBudget = 1'000'000'000;
 

@@ -230,11 +230,13 @@ BenchResult RunBenchmarkReport(const BenchOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   if (!fs::is_directory(fs::path(options.problems_dir) / "paper"))
     throw InputError(options.problems_dir, 0, "",
-                     "no paper/ presets in this directory; run from the repository root or "
-                     "pass --problems DIR");
+                     "no paper/ presets in this directory (run from the repository root, or "
+                     "name the problems directory)");
   for (int s : options.sections)
-    if (s < 1 || s > kSections) throw InputError("--sections", 0, "", "sections are 1..8");
-  if (options.out_dir.empty()) throw InputError("--out", 0, "", "must not be empty");
+    if (s < 1 || s > kSections)
+      throw std::invalid_argument("BenchOptions::sections: " + std::to_string(s) +
+                                  " is not a section (1.." + std::to_string(kSections) + ")");
+  if (options.out_dir.empty()) throw std::invalid_argument("BenchOptions::out_dir is empty");
   {
     std::error_code ec;
     fs::create_directories(options.out_dir, ec);

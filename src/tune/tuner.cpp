@@ -128,13 +128,6 @@ std::string AlgorithmNames() {
   for (const AlgorithmInfo& n : Algorithms()) out += (out.empty() ? "" : ", ") + std::string(n.name);
   return out;
 }
-std::string AlgorithmHelp() {
-  std::string out;
-  for (const AlgorithmInfo& n : Algorithms())
-    out += "  " + std::string(n.name) + std::string(16 - n.name.size(), ' ') +
-           std::string(n.help) + "\n";
-  return out;
-}
 
 namespace internal {
 

@@ -57,8 +57,6 @@ std::string_view ToString(Algorithm a);
 std::optional<Algorithm> AlgorithmFromString(std::string_view s);
 /// The names, comma-separated, for one-line messages.
 std::string AlgorithmNames();
-/// Every name with a one-line description, for --help.
-std::string AlgorithmHelp();
 
 struct TuneProgress {
   long evaluations = 0;
