@@ -186,42 +186,6 @@ std::string Renumbered(std::string md, int n) {
 
 }  // namespace
 
-std::string BenchHelp() {
-  return "Writes DIR/report.md (tables in markdown), its plots DIR/*.png (gnuplot, from the\n"
-         "scripts DIR/*.gp and data DIR/*.dat), the raw data DIR/*.csv / *.json and the headline\n"
-         "numbers DIR/report.json. Run it from the repository root (problems/ is read). Sections:\n"
-         "  1. Kernel throughput: channel-steps/s, scalar vs batch path, 1 and 2 threads (roll,\n"
-         "     parabolic, sgn, q = 2, simpson, h = 1e-4, T = 10 s); cost per step against the\n"
-         "     horizon N, the observer order q and the quadrature; a naive Simpson that re-sums\n"
-         "     the whole history every step (O(N^2)) against the O(1) accumulator.\n"
-         "  2. The paper's \"integrator-free\" claim: est_rms and ITAE per quadrature (simpson,\n"
-         "     simpson-window n = 1000, trapezoid, euler) x family x channel, paper gains (sgn).\n"
-         "  3. Paper reproduction (Figs. 6-33): per channel and family, tracking xa vs r,\n"
-         "     d vs dhat, control U with sgn vs sat (the two presets).\n"
-         "  4. Tuning: the 32 paper presets and the 4 robust problems, baseline vs tuned\n"
-         "     (pipeline, budget 3000, seed 1, 2 threads), convergence plots. The slow part.\n"
-         "  5. Algorithms compared: every --algorithm and random search at equal budgets\n"
-         "     (1000 evaluations) on roll-parabolic-sat, altitude-ramp-sat, yaw-chirp-sgn,\n"
-         "     seeds 1-3 (the deterministic local methods cobyla, auglag-bobyqa, ceres once);\n"
-         "     best feasible cost against evaluations.\n"
-         "  6. Pareto fronts (dobtc pareto, tv_per_s): roll-parabolic, pitch-ramp, yaw-chirp,\n"
-         "     each with sgn, sat and tanh switching on one plot, the paper's gains placed\n"
-         "     against them (6 points, budget 1400 per front, seed 1).\n"
-         "  7. The vehicle (SPEC 10, problems/vehicle/): vehicle-steps/s, scalar vs batch path, 1\n"
-         "     and 2 threads, against the channel batch kernel (hover-turn, T = 2 s, 32\n"
-         "     rollouts); the paper's gains on the coupled vehicle vs the decoupled channels\n"
-         "     (the 8 paper-*.toml: ITAE, rotor saturation, attitude, C6); a robust tune of all\n"
-         "     four channels (robust-hover-turn, pipeline, budget 600, seed 1), baseline vs tuned.\n"
-         "  8. Machine and build: CPU, cores, compiler, flags, ISA clone, commit, date.\n"
-         "--quick (a smoke run, under 2 minutes): fewer timing repetitions and a shorter naive\n"
-         "Simpson sweep; tuning budget 60 on 4 presets (one per channel) and 1 robust problem;\n"
-         "algorithms with budget 60 on 1 preset and 1 seed; section 3 keeps every 200th sample\n"
-         "of its curves (full: every 50th); pareto fronts of 3 points, budget 60; the vehicle\n"
-         "section times T = 0.5 s with 16 rollouts, runs 2 of the 8 paper files and tunes with\n"
-         "budget 30. Sections 2 and 8 are the same.\n"
-         "Full run: about 10 minutes on 2 cores (most of it section 4). Exit 1 if a plot could\n"
-         "not be rendered (e.g. gnuplot missing: the report says so); exit 2 on bad input.";
-}
 
 BenchResult RunBenchmarkReport(const BenchOptions& options) {
   namespace fs = std::filesystem;

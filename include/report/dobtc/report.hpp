@@ -57,8 +57,6 @@ struct BenchResult {
 /// is not an exception: the report says so and BenchResult::missing_plots lists the plots.
 BenchResult RunBenchmarkReport(const BenchOptions& options);
 
-/// The sections and what --quick changes, for `dobtc bench --help`.
-std::string BenchHelp();
 
 /// One front of `dobtc pareto` (pareto.hpp) for a plot: its points and its baseline.
 struct FrontSeries {
