@@ -398,6 +398,11 @@ TEST(ProblemErrors, NonAsciiOutsideStringsAndCommentsIsRejectedBeforeTomlParsesI
                    "non-ASCII character outside a string or comment");
   ExpectInputError("[simulation]\nT = [\"a\", \xC2\xA0 1]\n" + std::string(kMinimal), 2, "",
                    "non-ASCII");
+  // A quote where TOML has no string (after a number) opens none: what follows is code.
+  ExpectInputError("[simulation]\nT = 10.'\xCE\x9B'\n" + std::string(kMinimal), 2, "",
+                   "non-ASCII character outside a string or comment");
+  ExpectInputError("\"\"\": \\\xCE\x9B\n" + std::string(kMinimal), 1, "",
+                   "non-ASCII character outside a string or comment");
   // In comments and strings it is fine, and a UTF-8 BOM at the start too.
   const Problem p = ParseProblem("\xEF\xBB\xBF# caf\xC3\xA9\nname = \"r\xC3\xB4le \\\" \xC2\xA1\"\n"
                                  "# \xC2\xA1 ''' \"\n" + std::string(kMinimal), kSource);

@@ -257,11 +257,22 @@ namespace {
 void RejectNonAsciiOutsideStrings(const std::string& t, const std::string& source) {
   enum class In { kCode, kComment, kBasic, kLiteral, kMlBasic, kMlLiteral } in = In::kCode;
   int line = 1;
+  // The last character of code on this line that is not blank ('\n' at the line's start): a
+  // quote counts as opening a string only where a value can start (after '=', '[', ',' or
+  // '{'). Elsewhere toml++ may not read a string (`T = 10.'...`; `""":` where a key is due),
+  // so what follows is taken for code (fuzzer findings: non-ASCII there reached toml++'s
+  // __builtin_unreachable()). Quoted keys therefore hold ASCII only, as every key of a problem
+  // file is (unknown keys are refused anyway).
+  char prev = '\n';
+  auto opens_string = [&prev] {
+    return prev == '=' || prev == '[' || prev == ',' || prev == '{';
+  };
   std::size_t i = t.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0;
   for (; i < t.size(); ++i) {
     const char c = t[i];
     if (c == '\n') {
       ++line;
+      prev = '\n';
       // Comments end here; so do basic and literal strings at the latest (a newline in them is
       // a TOML error that toml++ reports).
       if (in == In::kComment || in == In::kBasic || in == In::kLiteral) in = In::kCode;
@@ -273,6 +284,11 @@ void RejectNonAsciiOutsideStrings(const std::string& t, const std::string& sourc
           throw InputError(source, line, "",
                            "invalid TOML: a non-ASCII character outside a string or comment");
         if (c == '#') in = In::kComment;
+        if ((c == '"' || c == '\'') && !opens_string()) {
+          prev = c;  // not a string here: the quote is code, and so is what follows
+          break;
+        }
+        if (c != ' ' && c != '\t' && c != '\r') prev = c;
         if (c == '"') {
           if (t.compare(i, 3, "\"\"\"") == 0) {
             in = In::kMlBasic;
