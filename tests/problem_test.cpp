@@ -391,22 +391,21 @@ TEST(ProblemErrors, ControlCharactersInKeysAndStringsAreEscaped) {
   EXPECT_EQ(s.find('\n'), std::string::npos) << s;
 }
 
-TEST(ProblemErrors, NonAsciiOutsideStringsAndCommentsIsRejectedBeforeTomlParsesIt) {
-  // toml++ 3.3.0 reaches __builtin_unreachable() on e.g. U+00A1 where it expects whitespace
-  // (found by the problem fuzzer): such text is invalid TOML, refused by line first.
+TEST(ProblemErrors, NonAsciiAnywhereIsRejectedBeforeTomlParsesIt) {
+  // toml++ 3.3.0 reaches __builtin_unreachable() on non-ASCII text in several places (fuzzer
+  // findings): problem files are ASCII, checked before toml++ sees them, with line and column.
   ExpectInputError("[simulation]\nh = 1e-4 \xC2\xA1\n" + std::string(kMinimal), 2, "",
-                   "non-ASCII character outside a string or comment");
-  ExpectInputError("[simulation]\nT = [\"a\", \xC2\xA0 1]\n" + std::string(kMinimal), 2, "",
-                   "non-ASCII");
-  // A quote where TOML has no string (after a number) opens none: what follows is code.
+                   "non-ASCII byte at column 10: problem files are ASCII");
   ExpectInputError("[simulation]\nT = 10.'\xCE\x9B'\n" + std::string(kMinimal), 2, "",
-                   "non-ASCII character outside a string or comment");
-  ExpectInputError("\"\"\": \\\xCE\x9B\n" + std::string(kMinimal), 1, "",
-                   "non-ASCII character outside a string or comment");
-  // In comments and strings it is fine, and a UTF-8 BOM at the start too.
-  const Problem p = ParseProblem("\xEF\xBB\xBF# caf\xC3\xA9\nname = \"r\xC3\xB4le \\\" \xC2\xA1\"\n"
-                                 "# \xC2\xA1 ''' \"\n" + std::string(kMinimal), kSource);
-  EXPECT_EQ(p.name, "r\xC3\xB4le \" \xC2\xA1");
+                   "non-ASCII byte at column 9");
+  ExpectInputError("\"\"\": vi# x\n# \\\xCE\x9B\n" + std::string(kMinimal), 2, "",
+                   "non-ASCII byte at column 4");
+  ExpectInputError("name = \"r\xC3\xB4le\"\n" + std::string(kMinimal), 1, "", "non-ASCII");
+  ExpectInputError("# caf\xC3\xA9\n" + std::string(kMinimal), 1, "", "column 6");
+  // A UTF-8 byte-order mark at the start is not text.
+  const Problem p = ParseProblem("\xEF\xBB\xBF# plain\nname = \"r\"\n" + std::string(kMinimal),
+                                 kSource);
+  EXPECT_EQ(p.name, "r");
 }
 
 TEST(ProblemErrors, ScenarioRangeLoAboveHi) {

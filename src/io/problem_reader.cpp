@@ -248,87 +248,26 @@ const toml::table* Section::SubTable(std::string_view key, const std::string& sh
 
 namespace {
 
-/// TOML allows non-ASCII text only inside strings and comments (bare keys are ASCII). Anything
-/// else is invalid TOML anyway, and toml++ 3.3.0 must not see it: its whitespace test
-/// (is_non_ascii_horizontal_whitespace) reaches __builtin_unreachable() for e.g. U+00A1 there,
-/// undefined behaviour in the release library (found by the problem fuzzer). So such a byte is
-/// an InputError naming its line, before toml++ parses anything. A UTF-8 BOM at the start is
-/// fine.
-void RejectNonAsciiOutsideStrings(const std::string& t, const std::string& source) {
-  enum class In { kCode, kComment, kBasic, kLiteral, kMlBasic, kMlLiteral } in = In::kCode;
+/// Problem files are ASCII (a UTF-8 BOM at the start is fine): any other byte is an InputError
+/// naming its line and column, before toml++ parses anything. toml++ 3.3.0 reaches
+/// __builtin_unreachable() (undefined behaviour in the release library) on non-ASCII text in
+/// places its own reading of strings and comments decides (e.g. U+00A1 where it expects
+/// whitespace, or after a quote that opens no string: `T = 10.'...`, `""":`; fuzzer findings).
+/// Recognising exactly where toml++ reads a string or a comment failed three times against the
+/// fuzzer; every key of a problem file is ASCII and names are labels, so ASCII-only costs
+/// nothing but accents in comments and names.
+void RejectNonAscii(const std::string& t, const std::string& source) {
   int line = 1;
-  // The last character of code on this line that is not blank ('\n' at the line's start): a
-  // quote counts as opening a string only where a value can start (after '=', '[', ',' or
-  // '{'). Elsewhere toml++ may not read a string (`T = 10.'...`; `""":` where a key is due),
-  // so what follows is taken for code (fuzzer findings: non-ASCII there reached toml++'s
-  // __builtin_unreachable()). Quoted keys therefore hold ASCII only, as every key of a problem
-  // file is (unknown keys are refused anyway).
-  char prev = '\n';
-  auto opens_string = [&prev] {
-    return prev == '=' || prev == '[' || prev == ',' || prev == '{';
-  };
-  std::size_t i = t.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0;
-  for (; i < t.size(); ++i) {
-    const char c = t[i];
-    if (c == '\n') {
+  std::size_t line_start = 0;
+  for (std::size_t i = t.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0; i < t.size(); ++i) {
+    if (t[i] == '\n') {
       ++line;
-      prev = '\n';
-      // Comments end here; so do basic and literal strings at the latest (a newline in them is
-      // a TOML error that toml++ reports).
-      if (in == In::kComment || in == In::kBasic || in == In::kLiteral) in = In::kCode;
-      continue;
-    }
-    switch (in) {
-      case In::kCode:
-        if (static_cast<unsigned char>(c) >= 0x80)
-          throw InputError(source, line, "",
-                           "invalid TOML: a non-ASCII character outside a string or comment");
-        if (c == '#') in = In::kComment;
-        if ((c == '"' || c == '\'') && !opens_string()) {
-          prev = c;  // not a string here: the quote is code, and so is what follows
-          break;
-        }
-        if (c != ' ' && c != '\t' && c != '\r') prev = c;
-        if (c == '"') {
-          if (t.compare(i, 3, "\"\"\"") == 0) {
-            in = In::kMlBasic;
-            i += 2;
-          } else {
-            in = In::kBasic;
-          }
-        }
-        if (c == '\'') {
-          if (t.compare(i, 3, "\'\'\'") == 0) {
-            in = In::kMlLiteral;
-            i += 2;
-          } else {
-            in = In::kLiteral;
-          }
-        }
-        break;
-      case In::kComment: break;
-      case In::kBasic:
-        if (c == '\\') ++i;  // an escape: the next character is not the end
-        else if (c == '"') in = In::kCode;
-        break;
-      case In::kLiteral:
-        if (c == '\'') in = In::kCode;
-        break;
-      case In::kMlBasic:
-        if (c == '\\') {
-          ++i;
-          if (i < t.size() && t[i] == '\n') ++line;
-        } else if (t.compare(i, 3, "\"\"\"") == 0) {
-          in = In::kCode;
-          i += 2;
-        }
-        break;
-      case In::kMlLiteral:
-        if (t.compare(i, 3, "\'\'\'") == 0) {
-          in = In::kCode;
-          i += 2;
-        }
-        break;
+      line_start = i + 1;
+    } else if (static_cast<unsigned char>(t[i]) >= 0x80) {
+      throw InputError(source, line, "",
+                       "non-ASCII byte at column " + std::to_string(i - line_start + 1) +
+                           ": problem files are ASCII (write comments and names without "
+                           "accents or symbols)");
     }
   }
 }
@@ -336,7 +275,7 @@ void RejectNonAsciiOutsideStrings(const std::string& t, const std::string& sourc
 }  // namespace
 
 toml::table ParseToml(const std::string& toml_text, const std::string& source) {
-  RejectNonAsciiOutsideStrings(toml_text, source);
+  RejectNonAscii(toml_text, source);
   try {
     return toml::parse(toml_text, source);
   } catch (const toml::parse_error& e) {
