@@ -92,12 +92,8 @@ std::vector<Metrics> SimulateLanes(const LoopSetup& setup, const std::vector<Gai
   for (const Gains& g : gains) max_q = std::max(max_q, g.Order());
   const std::size_t ring_size = setup.sim.Rule().RingSize();
   const std::size_t ring_entries = static_cast<std::size_t>(max_q) * ring_size;
-  std::vector<std::vector<LanePack>> pack_rings(static_cast<std::size_t>(threads));
-  std::vector<std::vector<double>> scalar_rings(static_cast<std::size_t>(threads));
-  for (int t = 0; t < threads; ++t) {
-    pack_rings[static_cast<std::size_t>(t)].resize(ring_entries);
-    scalar_rings[static_cast<std::size_t>(t)].resize(ring_entries);
-  }
+  std::vector<std::vector<LanePack>> pack_rings = internal::PerThreadRings<LanePack>(threads, ring_entries);
+  std::vector<std::vector<double>> scalar_rings = internal::PerThreadRings<double>(threads, ring_entries);
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
   for (int it = 0; it < n_items; ++it) {
     const std::size_t tid = static_cast<std::size_t>(omp_get_thread_num());

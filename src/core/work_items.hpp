@@ -38,4 +38,12 @@ std::vector<std::vector<int>> WorkItems(const std::map<Key, std::vector<int>>& g
   return items;
 }
 
+/// One simpson-window ring of `entries` values per thread, allocated here, before the
+/// parallel region that uses them (an exception inside one would end the process).
+template <typename T>
+std::vector<std::vector<T>> PerThreadRings(int threads, std::size_t entries) {
+  return std::vector<std::vector<T>>(static_cast<std::size_t>(threads),
+                                     std::vector<T>(entries));
+}
+
 }  // namespace dobtc::internal

@@ -411,17 +411,25 @@ ScenarioSpec ReadScenario(const Section& s) {
   if (spec.family == Family::kChirp && !(spec.Tc.lo > 0.0))
     s.Fail("Tc", "must be > 0 (the chirp rate is (f1 - f0)/Tc), got " + Show(spec.Tc.lo));
 
-  if (const auto count = s.Integer("count")) {
-    if (*count < 1 || *count > kMaxScenarioCount)
-      s.Fail("count", "must be in 1.." + std::to_string(kMaxScenarioCount) + " (got " +
-                          std::to_string(*count) + ")");
-    spec.count = static_cast<int>(*count);
-  }
-  if (const auto seed = s.Integer("seed")) {
-    if (*seed < 0) s.Fail("seed", "must be >= 0 (got " + std::to_string(*seed) + ")");
-    spec.seed = static_cast<std::uint64_t>(*seed);
-  }
+  if (const auto count = ReadCount(s, kMaxScenarioCount)) spec.count = *count;
+  if (const auto seed = ReadSeed(s)) spec.seed = *seed;
   return spec;
+}
+
+std::optional<int> ReadCount(const Section& s, std::int64_t max) {
+  const auto count = s.Integer("count");
+  if (!count) return std::nullopt;
+  if (*count < 1 || *count > max)
+    s.Fail("count", "must be in 1.." + std::to_string(max) + " (got " + std::to_string(*count) +
+                        ")");
+  return static_cast<int>(*count);
+}
+
+std::optional<std::uint64_t> ReadSeed(const Section& s) {
+  const auto seed = s.Integer("seed");
+  if (!seed) return std::nullopt;
+  if (*seed < 0) s.Fail("seed", "must be >= 0 (got " + std::to_string(*seed) + ")");
+  return static_cast<std::uint64_t>(*seed);
 }
 
 Gains ReadGains(const Section& s) {

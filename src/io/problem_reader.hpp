@@ -144,6 +144,9 @@ class Section {
 toml::table ParseToml(const std::string& toml_text, const std::string& source);
 /// Reads a whole problem file (InputError if it is a directory or unreadable).
 std::string ReadProblemText(const std::string& path);
+/// A scenario's or draw's `count` (1..max) and `seed` (>= 0), if given.
+std::optional<int> ReadCount(const Section& s, std::int64_t max);
+std::optional<std::uint64_t> ReadSeed(const Section& s);
 /// The top-level `name` (not empty), or the file's stem when absent.
 std::string ReadProblemName(const Section& root);
 

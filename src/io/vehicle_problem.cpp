@@ -199,16 +199,8 @@ class VehicleParser {
                      "together), not to one channel");
       spec.channel[c] = internal::ReadScenario(cs);
     }
-    if (const auto count = s.Integer("count")) {
-      if (*count < 1 || *count > kMaxVehicleRollouts)
-        s.Fail("count", "must be in 1.." + std::to_string(kMaxVehicleRollouts) + " (got " +
-                            std::to_string(*count) + ")");
-      spec.count = static_cast<int>(*count);
-    }
-    if (const auto seed = s.Integer("seed")) {
-      if (*seed < 0) s.Fail("seed", "must be >= 0 (got " + std::to_string(*seed) + ")");
-      spec.seed = static_cast<std::uint64_t>(*seed);
-    }
+    if (const auto count = internal::ReadCount(s, kMaxVehicleRollouts)) spec.count = *count;
+    if (const auto seed = internal::ReadSeed(s)) spec.seed = *seed;
     return spec;
   }
 
@@ -329,10 +321,7 @@ class VehicleParser {
                           " scenarios = " + std::to_string(scenarios * *count) +
                           " rollouts, more than the " + std::to_string(kMaxVehicleRollouts) +
                           " allowed");
-    if (const auto seed = s.Integer("seed")) {
-      if (*seed < 0) s.Fail("seed", "must be >= 0 (got " + std::to_string(*seed) + ")");
-      u.seed = static_cast<std::uint64_t>(*seed);
-    }
+    if (const auto seed = internal::ReadSeed(s)) u.seed = *seed;
     p_.uncertainty = std::move(u);
   }
 
