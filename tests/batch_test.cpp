@@ -12,6 +12,7 @@ using testing::MakeGains;
 
 void ExpectIdentical(const Metrics& a, const Metrics& b, const std::string& what) {
   EXPECT_EQ(a.diverged, b.diverged) << what;
+  EXPECT_EQ(a.diverged_at, b.diverged_at) << what;
   for (const MetricInfo& i : kMetrics) EXPECT_EQ(a.Get(i.id), b.Get(i.id)) << what << " " << i.name;
 }
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -515,6 +516,40 @@ TEST(VehicleScalarOps, CosAgreesWithLibmAndPacksEqualTheScalar) {
   EXPECT_EQ(OutsideIndicator(-1.0, 0.0, 1.0), 1.0);
   EXPECT_EQ(OutsideIndicator(1.0, 0.0, 1.0), 0.0);
   EXPECT_EQ(OutsideIndicator(1.5, 0.0, 1.0), 1.0);
+}
+
+TEST(VehicleScalarOps, PackPredicatesEqualTheScalarOnesLaneByLane) {
+  // OutsideIndicator, BothBelow and Min are written as selects and max-reductions, not as
+  // combined lane masks (pack.hpp): check their values at the edges, NaN and infinities.
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  const double w_cases[8] = {-1e-300, 0.0, 4e5, std::nextafter(4e5, 1e6), nan, -inf, inf, 2e5};
+  Pack<8> w, a, b;
+  for (int i = 0; i < 8; ++i) {
+    w[i] = w_cases[i];
+    a[i] = -0.77 + 0.2 * i;
+    b[i] = 8 - i;
+  }
+  const Pack<8> o = OutsideIndicator(w, 0.0, 4e5), m = Min(w, b);
+  for (int i = 0; i < 8; ++i) {
+    EXPECT_EQ(o[i], OutsideIndicator(w[i], 0.0, 4e5)) << i;
+    if (std::isnan(w[i])) {
+      EXPECT_EQ(m[i], b[i]);  // a < b is false: b, as the scalar Min
+    } else {
+      EXPECT_EQ(m[i], Min(w[i], b[i])) << i;
+    }
+  }
+  EXPECT_EQ(OutsideIndicator(nan, 0.0, 4e5), 0.0);  // NaN is neither below nor above
+  Pack<8> small = a * 0.0 + 0.3;
+  EXPECT_TRUE(BothBelow(small, small, kCosDirectBound));
+  for (int i = 0; i < 8; ++i) {  // any one lane at the bound, above it or infinite fails
+    for (double bad : {kCosDirectBound, -kCosDirectBound, 1.0, inf, -inf}) {
+      Pack<8> x = small;
+      x[i] = bad;
+      EXPECT_FALSE(BothBelow(x, small, kCosDirectBound)) << i << " " << bad;
+      EXPECT_FALSE(BothBelow(small, x, kCosDirectBound)) << i << " " << bad;
+    }
+  }
 }
 
 }  // namespace

@@ -25,26 +25,33 @@ class MetricsAccumulator {
     ss_from_ = N_ - (tail > 1 ? tail : 1);
     ise_ = iae_ = itae_ = est2_ = effort_ = umax_ = tv_ = ss_ = u_prev_ = zeta_prev_ =
         crossings_ = xamax_ = T(0.0);
-    diverged_step_ = T(-1.0);
+    diverged_step_ = T(std::numeric_limits<double>::infinity());
   }
 
   template <typename D>
   DOBTC_INLINE bool operator()(const StepSample<T, D>& s) {
     Accumulate(s);
-    // Divergence: |xa| > bound or any non-finite value (NaN fails every comparison). Written
-    // branch-free over the lanes so that it vectorises; the all-dead test runs every 256 steps.
+    // Divergence: |xa| > bound or any non-finite value (NaN fails every comparison). The
+    // first bad step per lane is diverged_step_ = min(diverged_step_, k if bad else inf):
+    // a min of selects, which vectorises (masks combined with & do not, see BothBelow in
+    // pack.hpp). probe = (xb - xb) + (U - U) + (dhat - dhat) is 0 iff all three are finite.
+    // The all-dead test runs every 256 steps.
     constexpr double kInf = std::numeric_limits<double>::infinity();
     const double kd = static_cast<double>(s.k);
-    for (int i = 0; i < kLanes; ++i) {
-      const bool ok = (Abs(Lanes::Get(s.xa, i)) <= kDivergenceBound) &
-                      (Abs(Lanes::Get(s.xb, i)) < kInf) & (Abs(Lanes::Get(s.U, i)) < kInf) &
-                      (Abs(Lanes::Get(s.dhat, i)) < kInf);
-      double& dk = Lanes::At(diverged_step_, i);
-      dk = (!ok & (dk < 0.0)) ? kd : dk;
+    const T probe = ((s.xb - s.xb) + (s.U - s.U)) + (s.dhat - s.dhat);
+    const T axa = Abs(s.xa);
+    if constexpr (kLanes > 1) {  // Pack<N>: the scalar rule below, lane-wise
+      using Vec = typename T::Vec;
+      const Vec inf = Vec{} + kInf;
+      const Vec checked = axa.v <= kDivergenceBound ? probe.v : inf;
+      diverged_step_ = Min(diverged_step_, T::Of(checked == 0.0 ? inf : (Vec{} + kd)));
+    } else {
+      const double checked = axa <= kDivergenceBound ? probe : kInf;
+      diverged_step_ = Min(diverged_step_, checked == 0.0 ? kInf : kd);
     }
     if (kLanes > 1 && (s.k & 255) != 0) return true;  // scalar: stop at once
     bool all_dead = true;
-    for (int i = 0; i < kLanes; ++i) all_dead = all_dead && Lanes::Get(diverged_step_, i) >= 0.0;
+    for (int i = 0; i < kLanes; ++i) all_dead = all_dead && Lanes::Get(diverged_step_, i) < kInf;
     return !all_dead;
   }
 
@@ -74,7 +81,7 @@ class MetricsAccumulator {
   /// The metrics of lane i.
   Metrics Result(int i) const {
     const double dk = Lanes::Get(diverged_step_, i);
-    return dk >= 0.0 ? Diverged(dk * h_) : Sums(i);
+    return dk < std::numeric_limits<double>::infinity() ? Diverged(dk * h_) : Sums(i);
   }
 
   /// What a diverged rollout reports: every metric +inf (SPEC 6).
@@ -108,7 +115,7 @@ class MetricsAccumulator {
   double h_, T_;
   long N_, ss_from_;
   T ise_, iae_, itae_, est2_, effort_, umax_, tv_, ss_, u_prev_, zeta_prev_, crossings_, xamax_;
-  T diverged_step_;  ///< per lane: first bad k, or -1
+  T diverged_step_;  ///< per lane: first bad k, or +inf
 };
 
 }  // namespace dobtc

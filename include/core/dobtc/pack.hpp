@@ -120,13 +120,17 @@ DOBTC_INLINE Pack<N> CosDirect(const Pack<N>& a) {
   return Pack<N>::Of(sin_detail::CosKernel(a.v * a.v));
 }
 /// Whether every lane of |a| and |b| is below `bound` (a uniform branch for the whole pack).
+/// Written as a max over the lanes, not as a combination of lane masks: GCC (12) gives a
+/// comparison result in a template instantiated outside the kernel's target_clones the mask
+/// type of the default ISA, and lowers masks combined with & or | lane by lane inside the
+/// AVX-512 clone (vcomisd/seta per lane). A NaN lane drops out of the max; that is harmless
+/// here: CosDirect and Cos of NaN are both NaN, and every other lane is below the bound.
 template <int N>
 DOBTC_INLINE bool BothBelow(const Pack<N>& a, const Pack<N>& b, double bound) {
-  using IVec = typename Pack<N>::IVec;
-  const IVec in = (Abs(a).v < bound) & (Abs(b).v < bound);
-  long long all = -1;
-  for (int i = 0; i < N; ++i) all &= in[i];
-  return all != 0;
+  const Pack<N> m = Max(Abs(a), Abs(b));
+  double largest = m[0];
+  for (int i = 1; i < N; ++i) largest = Max(largest, m[i]);
+  return largest < bound;
 }
 /// Lane-wise IEEE sqrt (correctly rounded: the same bits as std::sqrt). Vectorised where the
 /// translation unit is built with -fno-math-errno (the batch kernels), else one call per lane.
@@ -142,11 +146,20 @@ DOBTC_INLINE Pack<N> Clip(const Pack<N>& a, double lo, double hi) {
   const Vec l = Vec{} + lo, u = Vec{} + hi;
   return Pack<N>::Of(a.v < lo ? l : (a.v > hi ? u : a.v));
 }
+/// 1 where a < lo or a > hi, else 0 (lo <= hi: at most one of the two holds, so the sum is
+/// the indicator). Two selects added, not one select on (a < lo) | (a > hi): see BothBelow
+/// for the mask combination GCC lowers lane by lane.
 template <int N>
 DOBTC_INLINE Pack<N> OutsideIndicator(const Pack<N>& a, double lo, double hi) {
   using Vec = typename Pack<N>::Vec;
   const Vec one = Vec{} + 1.0, zero = Vec{};
-  return Pack<N>::Of(((a.v < lo) | (a.v > hi)) ? one : zero);
+  const Vec below = a.v < lo ? one : zero;
+  const Vec above = a.v > hi ? one : zero;
+  return Pack<N>::Of(below + above);
+}
+template <int N>
+DOBTC_INLINE Pack<N> Min(const Pack<N>& a, const Pack<N>& b) {
+  return Pack<N>::Of(a.v < b.v ? a.v : b.v);
 }
 
 }  // namespace dobtc

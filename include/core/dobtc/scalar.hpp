@@ -37,6 +37,7 @@ DOBTC_INLINE bool BothBelow(double a, double b, double bound) {
   return (std::fabs(a) < bound) & (std::fabs(b) < bound);
 }
 DOBTC_INLINE double Max(double a, double b) { return a > b ? a : b; }
+DOBTC_INLINE double Min(double a, double b) { return a < b ? a : b; }
 /// sqrt(x), correctly rounded (IEEE), so every scalar type gives the same bits.
 DOBTC_INLINE double Sqrt(double x) { return std::sqrt(x); }
 /// x clipped to [lo, hi] (NaN stays NaN, so divergence still sees it).

@@ -33,7 +33,7 @@ class VehicleMetricsAccumulator {
         h_(sim.h),
         N_(sim.Steps()) {
     saturated_ = omega_peak_ = T(0.0);
-    diverged_step_ = T(-1.0);
+    diverged_step_ = T(std::numeric_limits<double>::infinity());
   }
 
   template <typename D>
@@ -52,28 +52,35 @@ class VehicleMetricsAccumulator {
     sum = sum + ((ch[0].U + ch[1].U) + (ch[2].U + ch[3].U)) +
           ((ch[0].dhat + ch[1].dhat) + (ch[2].dhat + ch[3].dhat)) +
           ((s.omega[0] + s.omega[1]) + (s.omega[2] + s.omega[3]));
+    // The first bad step, per lane: diverged_step_ = min(diverged_step_, k if bad else inf).
+    // A min of selects, not masks combined with & (see BothBelow in pack.hpp: GCC lowers
+    // those lane by lane in the AVX-512 clone). probe is 0 iff the sum is finite and the
+    // bound within kDivergenceBound (a NaN bound fails the comparison).
+    constexpr double kInf = std::numeric_limits<double>::infinity();
     const double kd = static_cast<double>(s.k);
-    if constexpr (kLanes > 1) {  // Pack<N>: the scalar rule below as vector compares and a select
+    if constexpr (kLanes > 1) {  // Pack<N>: the scalar rule below, lane-wise
       using Vec = typename T::Vec;
-      const auto ok = (bound.v <= kDivergenceBound) & ((sum.v - sum.v) == 0.0);
-      const auto fresh = ~ok & (diverged_step_.v < 0.0);
-      diverged_step_.v = fresh ? (Vec{} + kd) : diverged_step_.v;
+      const Vec inf = Vec{} + kInf;
+      const Vec checked = bound.v <= kDivergenceBound ? sum.v : inf;
+      const Vec probe = checked - checked;
+      diverged_step_ = Min(diverged_step_, T::Of(probe == 0.0 ? inf : (Vec{} + kd)));
     } else {
-      const bool ok = (bound <= kDivergenceBound) & (sum - sum == 0.0);  // NaN unless finite
-      diverged_step_ = (!ok & (diverged_step_ < 0.0)) ? kd : diverged_step_;
+      const double checked = bound <= kDivergenceBound ? sum : kInf;
+      const double probe = checked - checked;  // NaN unless finite
+      diverged_step_ = Min(diverged_step_, probe == 0.0 ? kInf : kd);
     }
     if (kLanes > 1 && (s.k & 255) != 0) return true;  // scalar: stop at once
     bool all_dead = true;
-    for (int i = 0; i < kLanes; ++i) all_dead = all_dead && Lanes::Get(diverged_step_, i) >= 0.0;
+    for (int i = 0; i < kLanes; ++i) all_dead = all_dead && Lanes::Get(diverged_step_, i) < kInf;
     return !all_dead;
   }
 
   /// The metrics of lane i.
   VehicleMetrics Result(int i) const {
     VehicleMetrics m;
+    constexpr double kInf = std::numeric_limits<double>::infinity();
     const double dk = Lanes::Get(diverged_step_, i);
-    if (dk >= 0.0) {
-      constexpr double kInf = std::numeric_limits<double>::infinity();
+    if (dk < kInf) {
       for (int c = 0; c < kVehicleChannels; ++c)
         m.channel[c] = MetricsAccumulator<T>::Diverged(dk * h_);
       m.rotor_sat_frac = m.omega_peak = m.roll_max_abs = m.pitch_max_abs = kInf;
@@ -94,7 +101,7 @@ class VehicleMetricsAccumulator {
   double h_;
   long N_;
   T saturated_, omega_peak_;
-  T diverged_step_;  ///< per lane: first bad k, or -1
+  T diverged_step_;  ///< per lane: first bad k, or +inf
 };
 
 }  // namespace dobtc
