@@ -144,19 +144,26 @@ Section VehicleSection(Context& ctx) {
     vlanes.push_back({0, i, i % S});
   }
   const std::vector<VehicleParameters> vplants{hover.plant};
-  // The channel kernel on the roll channel of the same file (decoupled view): the same h, T,
-  // switching and quadrature, q = 2, its scenarios, as many rollouts per call.
-  Problem roll = hover.ChannelView(0);
-  roll.sim.T = vsetup.sim.T;
-  const LoopSetup csetup = roll.Setup();
-  std::vector<Gains> cgains;
-  for (int i = 0; i < lanes / S; ++i) {
-    Gains g = roll.baseline;
-    g.delta1 += 0.01 * i;
+  // The channel kernel on each channel of the same file (decoupled view: the same h, T,
+  // switching and quadrature, that channel's q and scenarios), as many rollouts per call.
+  // Roll is the "channel batch throughput"; the four together are what a
+  // vehicle-step contains.
+  std::vector<LoopSetup> csetups;
+  std::vector<std::vector<Gains>> cgains;
+  std::vector<std::vector<Disturbance>> cscenarios;
+  for (int c = 0; c < kVehicleChannels; ++c) {
+    Problem view = hover.ChannelView(c);
+    view.sim.T = vsetup.sim.T;
+    csetups.push_back(view.Setup());
+    std::vector<Gains> g;
+    for (int i = 0; i < lanes / S; ++i) {
+      Gains x = view.baseline;
+      x.delta1 += 0.01 * i;
+      g.push_back(x);
+    }
     cgains.push_back(g);
+    cscenarios.push_back(view.scenarios);
   }
-  const int crollouts = static_cast<int>(cgains.size() * roll.scenarios.size());
-
   const std::string load = LoadAverage();
   ctx.Progress(kSection, "vehicle: kernel throughput, scalar vs batch path, 1 and 2 threads (" +
                              std::to_string(lanes) + " rollouts, T = " + Fmt(vsetup.sim.T) + " s)");
@@ -182,19 +189,22 @@ Section VehicleSection(Context& ctx) {
         (void)SimulateVehicleLanes(vsetup, vplants, vgains, hover.scenarios, vlanes, opt);
       });
     }
-  {
+  for (int c = 0; c < kVehicleChannels; ++c) {
     const BatchOptions opt{1, false};
+    const std::size_t ci = static_cast<std::size_t>(c);
     Throughput m;
-    m.label = "channel (roll, decoupled), batch (SIMD packs of " + std::to_string(kBatchLanes) + ")";
+    m.label = "channel (" + std::string(ToString(static_cast<Channel>(c))) +
+              ", decoupled), batch (SIMD packs of " +
+              std::to_string(kBatchLanes) + ")";
     m.kernel = "channel";
     m.path = "batch";
     m.threads = 1;
-    m.rollouts = crollouts;
-    m.N = csetup.sim.Steps();
-    for (const Metrics& r : SimulateBatch(csetup, cgains, roll.scenarios, opt))
+    m.rollouts = static_cast<int>(cgains[ci].size() * cscenarios[ci].size());
+    m.N = csetups[ci].sim.Steps();
+    for (const Metrics& r : SimulateBatch(csetups[ci], cgains[ci], cscenarios[ci], opt))
       m.diverged |= r.diverged;
     tp.push_back(m);
-    fns.push_back([&, opt] { (void)SimulateBatch(csetup, cgains, roll.scenarios, opt); });
+    fns.push_back([&, opt, ci] { (void)SimulateBatch(csetups[ci], cgains[ci], cscenarios[ci], opt); });
   }
   // Warm-up (clocks, page faults, OpenMP threads) before anything is timed.
   (void)MinSecondsPerCall(fns[3], 1, quick ? 0.05 : 0.2);
@@ -206,6 +216,10 @@ Section VehicleSection(Context& ctx) {
   const double vb1 = tp[2].StepsPerSecond(), vb2 = tp[3].StepsPerSecond();
   const double cb1 = tp[4].StepsPerSecond();
   const double target_ratio = vb1 / (cb1 / 4.0);
+  // The four channel-steps a vehicle-step contains, each of its own channel: their times added.
+  double four_channel_ns = 0.0;
+  for (std::size_t c = 4; c < tp.size(); ++c) four_channel_ns += tp[c].NsPerStep();
+  const double own_ratio = four_channel_ns / tp[2].NsPerStep();
   const bool any_diverged =
       std::any_of(tp.begin(), tp.end(), [](const Throughput& m) { return m.diverged; });
   {
@@ -233,11 +247,12 @@ Section VehicleSection(Context& ctx) {
      << "; the cost per step is flat in N, section 1); " << lanes
      << " vehicle rollouts per call, gain sets differing by 0.01 i in every channel's delta1, "
         "the file's "
-     << S << " scenarios alternating, one plant. The channel row is the roll channel of the "
-             "same file alone (its decoupled view: the same h, T, switching, quadrature, q = "
-     << roll.baseline.Order() << ", its " << roll.scenarios.size() << " scenarios), "
-     << crollouts
-     << " rollouts per call, in channel-steps/s. The five rows are measured round-robin "
+     << S << " scenarios alternating, one plant. The channel rows are the file's four channels "
+             "each alone (its decoupled view: the same h, T, switching, quadrature, that "
+             "channel's q and scenarios), "
+     << tp[4].rollouts
+     << " rollouts per call, in channel-steps/s. The " << tp.size()
+     << " rows are measured round-robin "
         "(MinSecondsPerCallInterleaved: the minimum over "
      << reps << " repetitions of at least " << Fmt(min_rep)
      << " s each), so the ratios below are from one run under the same load; absolute numbers "
@@ -263,11 +278,16 @@ Section VehicleSection(Context& ctx) {
      << "x** (scalar), " << Fixed(vb2 / vb1, 2)
      << "x (batch). **Vehicle batch against the channel batch, 1 thread: vehicle-steps/s / "
         "(channel-steps/s / 4) = "
-     << Fixed(target_ratio, 2) << "**: a vehicle-step costs "
+     << Fixed(target_ratio, 2) << "** with the roll channel's batch throughput (the issue's "
+        "measure; the target was >= 0.8: "
+     << (target_ratio >= 0.8 ? "met" : "**not met**")
+     << " in this run): a vehicle-step costs "
      << Fixed(tp[2].NsPerStep() / tp[4].NsPerStep(), 2)
-     << " channel-steps (four channels would be 4; the coupling, the mixer and the 8-state RK4 "
-        "are the rest). The issue's target for the batch vehicle kernel was >= 0.8: "
-     << (target_ratio >= 0.8 ? "met in this run" : "**not met** in this run") << ".\n\n";
+     << " roll channel-steps. Against the file's own four channels (roll, pitch, yaw with its "
+        "chirp, altitude; their q differ), a vehicle-step costs "
+     << Fixed(1.0 / own_ratio, 2) << " x the four channel-steps it contains, added "
+     << "(ratio (sum of the four channels' ns per step) / (vehicle ns per step) = "
+     << Fixed(own_ratio, 2) << "); the rest is the coupling, the mixer and the 8-state RK4.\n\n";
   {
     std::ostringstream dat;
     // The channel row as the vehicle-steps/s of four channel-steps per vehicle-step.
@@ -299,7 +319,8 @@ Section VehicleSection(Context& ctx) {
                  {"batch_over_scalar_2_threads", Num(vb2 / vs2)},
                  {"scalar_2_over_1_threads", Num(vs2 / vs1)},
                  {"batch_2_over_1_threads", Num(vb2 / vb1)},
-                 {"vehicle_over_channel_quarter_1_thread", Num(target_ratio)}};
+                 {"vehicle_over_channel_quarter_1_thread", Num(target_ratio)},
+                 {"four_own_channels_over_vehicle_1_thread", Num(own_ratio)}};
 
   // ---- (b) the paper's gains on the vehicle ----------------------------------------------------
   std::vector<std::string> stems;

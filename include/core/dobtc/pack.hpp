@@ -18,6 +18,7 @@ struct alignas(64) Pack {  // 64: the AVX-512 clone uses aligned loads; GCC give
   // splits it into the widest registers the clone's ISA has), not left to auto-vectorisation.
   typedef double Vec __attribute__((vector_size(N * sizeof(double))));
   typedef long long IVec __attribute__((vector_size(N * sizeof(double))));
+  typedef unsigned long long UVec __attribute__((vector_size(N * sizeof(double))));
   Vec v;
 
   DOBTC_INLINE Pack() = default;
@@ -93,26 +94,25 @@ DOBTC_INLINE Pack<N> Tanh(const Pack<N>& a) {
   for (int i = 0; i < N; ++i) r[i] = std::tanh(a[i]);
   return r;
 }
-/// The same operations as Sin(double) (scalar.hpp), lane-wise and vectorised.
+/// The same operations as Sin(double) (scalar.hpp), lane-wise and vectorised: the quadrant
+/// from the bits of the shifted value, a bit blend and a sign-bit flip (no lane compares).
 template <int N>
 DOBTC_INLINE Pack<N> Sin(const Pack<N>& a) {
   using Vec = typename Pack<N>::Vec;
-  using IVec = typename Pack<N>::IVec;
-  Vec n, s, c;
-  sin_detail::Reduce(a.v, &n, &s, &c);
-  const IVec quadrant = __builtin_convertvector(n, IVec) & 3;
-  return Pack<N>::Of(quadrant == 0 ? s : (quadrant == 1 ? c : (quadrant == 2 ? -s : -c)));
+  using UVec = typename Pack<N>::UVec;
+  Vec t, s, c;
+  sin_detail::Reduce(a.v, &t, &s, &c);
+  return Pack<N>::Of((Vec)sin_detail::SinBits((UVec)t, (UVec)s, (UVec)c));
 }
 
 /// The same operations as Cos(double) (scalar.hpp), lane-wise and vectorised.
 template <int N>
 DOBTC_INLINE Pack<N> Cos(const Pack<N>& a) {
   using Vec = typename Pack<N>::Vec;
-  using IVec = typename Pack<N>::IVec;
-  Vec n, s, c;
-  sin_detail::Reduce(a.v, &n, &s, &c);
-  const IVec quadrant = __builtin_convertvector(n, IVec) & 3;
-  return Pack<N>::Of(quadrant == 0 ? c : (quadrant == 1 ? -s : (quadrant == 2 ? -c : s)));
+  using UVec = typename Pack<N>::UVec;
+  Vec t, s, c;
+  sin_detail::Reduce(a.v, &t, &s, &c);
+  return Pack<N>::Of((Vec)sin_detail::CosBits((UVec)t, (UVec)s, (UVec)c));
 }
 /// CosDirect (scalar.hpp) lane-wise: valid where every lane has |x| < kCosDirectBound.
 template <int N>

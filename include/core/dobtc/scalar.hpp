@@ -6,6 +6,8 @@
 /// so they are written once for all three.
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 #if defined(__GNUC__)
 #define DOBTC_INLINE inline __attribute__((always_inline))
@@ -70,37 +72,58 @@ DOBTC_INLINE V CosKernel(const V& z) {
   return (1.0 - 0.5 * z) + z * z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
 }
 
-/// r = x - n pi/2 with n = round(x 2/pi), and sin(r), cos(r) on |r| <= pi/4.
+/// r = x - n pi/2 with n = round(x 2/pi), and sin(r), cos(r) on |r| <= pi/4. `shifted` =
+/// x 2/pi + 1.5 * 2^52, whose lowest mantissa bits are n mod 4 (two's complement, |n| < 2^51):
+/// the quadrant is read from those bits, not from a float-to-integer conversion, so that
+/// the pack path needs no AVX512DQ conversion and no lane compares (pack.hpp).
 template <typename V>
-DOBTC_INLINE void Reduce(const V& x, V* n, V* s, V* c) {
-  *n = (x * kInvPio2 + kShifter) - kShifter;
-  const V r = ((x - *n * kPio2_1) - *n * kPio2_2) - *n * kPio2_3;
+DOBTC_INLINE void Reduce(const V& x, V* shifted, V* s, V* c) {
+  *shifted = x * kInvPio2 + kShifter;
+  const V n = *shifted - kShifter;
+  const V r = ((x - n * kPio2_1) - n * kPio2_2) - n * kPio2_3;
   const V z = r * r;
   *s = r + r * z * (S1 + z * (S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)))));
   *c = CosKernel(z);
 }
+
+/// sin(n pi/2 + r) and cos(n pi/2 + r) from the bits q of `shifted`: which of s, c (q odd
+/// swaps them) and whether to negate (a sign-bit flip, exactly -v). The same bit operations
+/// for double (U = uint64_t) and for every lane of a pack (U = a vector of them).
+template <typename U>
+DOBTC_INLINE U SinBits(U q, U s_bits, U c_bits) {
+  const U odd = U{} - (q & 1);  // all ones where n is odd
+  return ((c_bits & odd) | (s_bits & ~odd)) ^ ((q & 2) << 62);  // s, c, -s, -c
+}
+template <typename U>
+DOBTC_INLINE U CosBits(U q, U s_bits, U c_bits) {
+  const U odd = U{} - (q & 1);
+  return ((s_bits & odd) | (c_bits & ~odd)) ^ (((q ^ (q >> 1)) & 1) << 63);  // c, -s, -c, s
+}
+
+DOBTC_INLINE std::uint64_t Bits(double x) {
+  std::uint64_t u;
+  std::memcpy(&u, &x, sizeof u);
+  return u;
+}
+DOBTC_INLINE double FromBits(std::uint64_t u) {
+  double x;
+  std::memcpy(&x, &u, sizeof x);
+  return x;
+}
 }  // namespace sin_detail
 
 DOBTC_INLINE double Sin(double x) {
-  double n, s, c;
-  sin_detail::Reduce(x, &n, &s, &c);
-  switch (static_cast<long long>(n) & 3) {
-    case 0: return s;
-    case 1: return c;
-    case 2: return -s;
-    default: return -c;
-  }
+  double t, s, c;
+  sin_detail::Reduce(x, &t, &s, &c);
+  using sin_detail::Bits;
+  return sin_detail::FromBits(sin_detail::SinBits(Bits(t), Bits(s), Bits(c)));
 }
 
 DOBTC_INLINE double Cos(double x) {
-  double n, s, c;
-  sin_detail::Reduce(x, &n, &s, &c);
-  switch (static_cast<long long>(n) & 3) {  // cos(n pi/2 + r)
-    case 0: return c;
-    case 1: return -s;
-    case 2: return -c;
-    default: return s;
-  }
+  double t, s, c;
+  sin_detail::Reduce(x, &t, &s, &c);
+  using sin_detail::Bits;
+  return sin_detail::FromBits(sin_detail::CosBits(Bits(t), Bits(s), Bits(c)));
 }
 
 DOBTC_INLINE double CosDirect(double x) { return sin_detail::CosKernel(x * x); }
