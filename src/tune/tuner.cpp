@@ -89,24 +89,210 @@ int IsresPopulation(int n, long evals) {
 
 }  // namespace
 
+namespace internal {
+
+/// The stages an algorithm's run function composes, on one tune run's context: what
+/// TuneDesign has set up (the budget left after the baseline and any warm start, the start
+/// point u0, the instances that fill the packs, the stage deadlines) and the summary's stage
+/// lines.
+class StageKit {
+ public:
+  StageKit(TuneContext& ctx, const SearchSpace01& space, const TuneOptions& options,
+           TuneSummary& out, std::vector<double> u0, long remaining_budget, int instances,
+           bool smooth, double global_deadline, double local_deadline, std::string problem_path)
+      : ctx_(ctx),
+        space_(space),
+        options_(options),
+        out_(out),
+        u0_(std::move(u0)),
+        remaining_budget_(remaining_budget),
+        instances_(instances),
+        smooth_(smooth),
+        global_deadline_(global_deadline),
+        local_deadline_(local_deadline),
+        problem_path_(std::move(problem_path)) {}
+
+  TuneContext& Context() { return ctx_; }
+  const SearchSpace01& Space() const { return space_; }
+  Algorithm Chosen() const { return options_.algorithm; }
+  long RemainingBudget() const { return remaining_budget_; }
+  int Instances() const { return instances_; }
+  /// sat or tanh switching on a simulation-backed channel objective: Ceres can run.
+  bool Smooth() const { return smooth_; }
+  double GlobalDeadline() const { return global_deadline_; }
+  double LocalDeadline() const { return local_deadline_; }
+  const std::string& ProblemPath() const { return problem_path_; }
+
+  /// `count` instances of NLopt method `a` from u0 (instance 0; the others from uniform
+  /// random points), the budget `evals` split evenly; `stage` names them.
+  void Global(Algorithm a, long evals, int count, double deadline, const std::string& stage) {
+    if (evals <= 0) return;
+    const int n = space_.Dimension();
+    count = static_cast<int>(std::max<long>(1, std::min<long>(count, evals)));
+    std::vector<NloptInstance> ins(static_cast<std::size_t>(count));
+    for (int i = 0; i < count; ++i) {
+      NloptInstance& in = ins[static_cast<std::size_t>(i)];
+      // ISRES's first individual is its start: the baseline (or warm start) for instance 0,
+      // a uniform random point for the others (not n copies of one point).
+      in.u0 = u0_;
+      if (i > 0) {
+        SplitMix64 rng(options_.seed + 104729 * static_cast<std::uint64_t>(i));
+        for (double& x : in.u0) x = rng.Uniform();
+      }
+      in.max_evals = evals / count + (i < evals % count ? 1 : 0);
+      in.seed = options_.seed + 7919 * static_cast<std::uint64_t>(i);  // instance 0: the seed
+      // The population is sized for this instance's share of the budget, and at most for its
+      // share of the default budget: a time-limited run (a budget it never uses up) must
+      // still run generations, not just sample its first population.
+      in.population =
+          count > 1 ? IsresPopulation(n, std::min(in.max_evals, kPlannedGlobalEvals / count)) : 0;
+      in.label = count > 1 ? stage + "#" + std::to_string(i + 1) : stage;
+    }
+    Trace t(stage);
+    ctx_.SetStage(stage);
+    const long rounds = RunNloptInstances(ctx_, a, ins, deadline, t);
+    ctx_.Merge(t);
+    StageLine(stage, t, count, rounds);
+  }
+
+  /// The local stage: cobyla from the best distinct points of the history, as many
+  /// concurrent instances as fill the packs; while budget is left (instances converge
+  /// early), another round from the next best points not yet used as starts.
+  void Multistart(long evals, double deadline) {
+    const int n = space_.Dimension();
+    Trace t("cobyla");
+    ctx_.SetStage("cobyla");
+    std::vector<std::vector<double>> used;
+    long left = evals, rounds = 0, started = 0;
+    for (int round = 0; left > 0 && !StageOver(ctx_, deadline); ++round) {
+      // A start must be worth more than COBYLA's first simplex (n + 1 points): a small budget
+      // runs fewer instances (at least one in the first round).
+      const long min_each = kLocalEvalsPerDimension * (n + 1);
+      const int want = static_cast<int>(
+          std::min<long>(instances_, std::max<long>(round == 0 ? 1 : 0, left / min_each)));
+      if (want < 1) break;
+      const std::vector<std::vector<double>> starts =
+          DistinctStarts(ctx_, ctx_.History(), want, kMinStartDistance, used, round == 0);
+      if (starts.empty()) break;
+      const int k = static_cast<int>(starts.size());
+      std::vector<NloptInstance> ins(static_cast<std::size_t>(k));
+      for (int i = 0; i < k; ++i) {
+        NloptInstance& in = ins[static_cast<std::size_t>(i)];
+        in.u0 = starts[static_cast<std::size_t>(i)];
+        in.max_evals = left / k + (i < left % k ? 1 : 0);
+        in.seed = options_.seed + 1000 + static_cast<std::uint64_t>(started + i);
+        in.label = "cobyla#" + std::to_string(started + i + 1);
+      }
+      Trace r("cobyla");
+      rounds += RunNloptInstances(ctx_, Algorithm::kCobyla, ins, deadline, r);
+      ctx_.Merge(r);  // the next round's starts see these points
+      for (std::size_t i = 0; i < r.points.size(); ++i) t.Add(r.points[i], r.times[i], r.labels[i]);
+      left -= static_cast<long>(r.points.size());
+      started += k;
+      used.insert(used.end(), starts.begin(), starts.end());
+      if (r.points.empty()) break;
+    }
+    StageLine("cobyla", t, started, rounds);
+  }
+
+  /// The Ceres refinement from `start` (ceres_refine.hpp).
+  void Ceres(const Gains& start, long evals) {
+    Trace t("ceres");
+    ctx_.SetStage("ceres");
+    std::string msg;
+    RunCeresStage(ctx_, start, evals, t, &msg);
+    ctx_.Merge(t);
+    out_.stages.push_back("ceres: " + msg);
+  }
+
+  /// Uniform random points in the boxes, in chunks (RunRandomStage).
+  void Random(long evals) {
+    Trace t("random");
+    ctx_.SetStage("random");
+    RunRandomStage(ctx_, evals, options_.seed, t);
+    ctx_.Merge(t);
+    out_.stages.push_back("random: " + std::to_string(t.points.size()) + " evaluations");
+  }
+
+ private:
+  void StageLine(const std::string& stage, const Trace& t, long count, long rounds) {
+    out_.stages.push_back(stage + ": " + std::to_string(t.points.size()) + " evaluations" +
+                          (count > 1 ? ", " + std::to_string(count) + " instances in " +
+                                           std::to_string(rounds) + " batches"
+                                     : ""));
+  }
+
+  TuneContext& ctx_;
+  const SearchSpace01& space_;
+  const TuneOptions& options_;
+  TuneSummary& out_;
+  const std::vector<double> u0_;
+  const long remaining_budget_;
+  const int instances_;
+  const bool smooth_;
+  const double global_deadline_, local_deadline_;
+  const std::string problem_path_;
+};
+
+}  // namespace internal
+
+namespace {
+
+// The run functions of the algorithm table.
+
+/// isres on 1/kGlobalShare of the budget (all instances), cobyla multistart on the rest (4/5
+/// of it with smooth switching), then ceres on what is left.
+void RunPipeline(internal::StageKit& kit) {
+  internal::TuneContext& ctx = kit.Context();
+  kit.Global(Algorithm::kIsres, kit.RemainingBudget() / kGlobalShare, kit.Instances(),
+             kit.GlobalDeadline(), "isres");
+  const long local = kit.Smooth() ? (ctx.Remaining() * 4) / 5 : ctx.Remaining();
+  if (!ctx.Interrupted()) kit.Multistart(local, kit.LocalDeadline());
+  if (kit.Smooth() && !ctx.Interrupted() && ctx.Remaining() > 0)
+    kit.Ceres(ctx.Incumbent().design.front(), ctx.Remaining());
+}
+
+/// A global NLopt method: every instance that fills the packs, the whole budget.
+void RunGlobalMethod(internal::StageKit& kit) {
+  kit.Global(kit.Chosen(), kit.RemainingBudget(), kit.Instances(), 0.0,
+             std::string(ToString(kit.Chosen())));
+}
+
+/// A local NLopt method from the baseline (or warm start): one instance.
+void RunLocalMethod(internal::StageKit& kit) {
+  kit.Global(kit.Chosen(), kit.RemainingBudget(), 1, 0.0, std::string(ToString(kit.Chosen())));
+}
+
+void RunCeres(internal::StageKit& kit) {
+  if (!kit.Smooth())
+    throw InputError(kit.ProblemPath(), 0, "[simulation] switch",
+                     "the ceres algorithm needs smooth switching (sat or tanh), not sgn");
+  kit.Ceres(kit.Space().Baseline().front(), kit.RemainingBudget());
+}
+
+void RunRandom(internal::StageKit& kit) { kit.Random(kit.RemainingBudget()); }
+
+}  // namespace
+
 const std::vector<AlgorithmInfo>& Algorithms() {
   static const std::vector<AlgorithmInfo> table{
       {Algorithm::kPipeline, "pipeline",
        "isres (1/3 of the budget) -> cobyla from the best points -> ceres (sat/tanh)", false,
-       false},
+       false, &RunPipeline},
       {Algorithm::kIsres, "isres", "NLopt GN_ISRES: global, constraints by stochastic ranking",
-       false, false},
+       false, false, &RunGlobalMethod},
       {Algorithm::kAuglagIsres, "auglag-isres",
-       "NLopt AUGLAG (augmented Lagrangian) around GN_ISRES: global", false, false},
+       "NLopt AUGLAG (augmented Lagrangian) around GN_ISRES: global", false, false,
+       &RunGlobalMethod},
       {Algorithm::kCobyla, "cobyla", "NLopt LN_COBYLA from the baseline: local, constrained", true,
-       false},
+       false, &RunLocalMethod},
       {Algorithm::kAuglagBobyqa, "auglag-bobyqa", "NLopt AUGLAG around LN_BOBYQA: local", true,
-       false},
+       false, &RunLocalMethod},
       {Algorithm::kCeres, "ceres",
        "Ceres least-squares refinement from the baseline, AutoDiff through the kernel (sat/tanh)",
-       true, true},
+       true, true, &RunCeres},
       {Algorithm::kRandom, "random", "uniform random search in the boxes (a yardstick)", false,
-       false},
+       false, &RunRandom},
   };
   return table;
 }
@@ -270,7 +456,6 @@ TuneSummary TuneDesign(const PointEvaluator& inner, const SearchSpace01& space,
   }
   const long remaining_budget = budget - ctx.Used();
 
-  const int n = space.Dimension();
   // Concurrent instances per stage: enough that one round fills whole packs of kBatchLanes
   // lanes on two cores (lcm(S, 2 kBatchLanes) lanes for S lanes per evaluation). It depends
   // on the problem only, never on the thread count: the results do not either.
@@ -281,125 +466,10 @@ TuneSummary TuneDesign(const PointEvaluator& inner, const SearchSpace01& space,
   const double global_deadline = T > 0 ? T / static_cast<double>(kGlobalShare) : 0.0;
   const double local_deadline = T > 0 ? (smooth ? 0.85 : 1.0) * T : 0.0;
 
-  auto stage_line = [&](const std::string& stage, const internal::Trace& t, long count,
-                        long rounds) {
-    out.stages.push_back(stage + ": " + std::to_string(t.points.size()) + " evaluations" +
-                         (count > 1 ? ", " + std::to_string(count) + " instances in " +
-                                          std::to_string(rounds) + " batches"
-                                    : ""));
-  };
-  // A global stage: `count` ISRES-type instances from u0, the budget split evenly.
-  auto run_global = [&](Algorithm a, long evals, int count, double deadline,
-                        const std::string& stage) {
-    if (evals <= 0) return;
-    count = static_cast<int>(std::max<long>(1, std::min<long>(count, evals)));
-    std::vector<internal::NloptInstance> ins(static_cast<std::size_t>(count));
-    for (int i = 0; i < count; ++i) {
-      internal::NloptInstance& in = ins[static_cast<std::size_t>(i)];
-      // ISRES's first individual is its start: the baseline (or warm start) for instance 0,
-      // a uniform random point for the others (not n copies of one point).
-      in.u0 = u0;
-      if (i > 0) {
-        SplitMix64 rng(options.seed + 104729 * static_cast<std::uint64_t>(i));
-        for (double& x : in.u0) x = rng.Uniform();
-      }
-      in.max_evals = evals / count + (i < evals % count ? 1 : 0);
-      in.seed = options.seed + 7919 * static_cast<std::uint64_t>(i);  // instance 0: the seed
-      // The population is sized for this instance's share of the budget, and at most for its
-      // share of the default budget: a time-limited run (a budget it never uses up) must
-      // still run generations, not just sample its first population.
-      in.population =
-          count > 1 ? IsresPopulation(n, std::min(in.max_evals, kPlannedGlobalEvals / count)) : 0;
-      in.label = count > 1 ? stage + "#" + std::to_string(i + 1) : stage;
-    }
-    internal::Trace t(stage);
-    ctx.SetStage(stage);
-    const long rounds = internal::RunNloptInstances(ctx, a, ins, deadline, t);
-    ctx.Merge(t);
-    stage_line(stage, t, count, rounds);
-  };
-  auto run_ceres = [&](const Gains& start, long evals) {
-    internal::Trace t("ceres");
-    ctx.SetStage("ceres");
-    std::string msg;
-    internal::RunCeresStage(ctx, start, evals, t, &msg);
-    ctx.Merge(t);
-    out.stages.push_back("ceres: " + msg);
-  };
-  // The local stage: cobyla from the best distinct points of the history, as many concurrent
-  // instances as fill the packs; while budget is left (instances converge early), another
-  // round from the next best points not yet used as starts.
-  auto multistart = [&](long evals, double deadline) {
-    internal::Trace t("cobyla");
-    ctx.SetStage("cobyla");
-    std::vector<std::vector<double>> used;
-    long left = evals, rounds = 0, started = 0;
-    for (int round = 0; left > 0 && !internal::StageOver(ctx, deadline); ++round) {
-      // A start must be worth more than COBYLA's first simplex (n + 1 points): a small budget
-      // runs fewer instances (at least one in the first round).
-      const long min_each = kLocalEvalsPerDimension * (n + 1);
-      const int want = static_cast<int>(
-          std::min<long>(instances, std::max<long>(round == 0 ? 1 : 0, left / min_each)));
-      if (want < 1) break;
-      const std::vector<std::vector<double>> starts =
-          DistinctStarts(ctx, ctx.History(), want, kMinStartDistance, used, round == 0);
-      if (starts.empty()) break;
-      const int k = static_cast<int>(starts.size());
-      std::vector<internal::NloptInstance> ins(static_cast<std::size_t>(k));
-      for (int i = 0; i < k; ++i) {
-        internal::NloptInstance& in = ins[static_cast<std::size_t>(i)];
-        in.u0 = starts[static_cast<std::size_t>(i)];
-        in.max_evals = left / k + (i < left % k ? 1 : 0);
-        in.seed = options.seed + 1000 + static_cast<std::uint64_t>(started + i);
-        in.label = "cobyla#" + std::to_string(started + i + 1);
-      }
-      internal::Trace r("cobyla");
-      rounds += internal::RunNloptInstances(ctx, Algorithm::kCobyla, ins, deadline, r);
-      ctx.Merge(r);  // the next round's starts see these points
-      for (std::size_t i = 0; i < r.points.size(); ++i) t.Add(r.points[i], r.times[i], r.labels[i]);
-      left -= static_cast<long>(r.points.size());
-      started += k;
-      used.insert(used.end(), starts.begin(), starts.end());
-      if (r.points.empty()) break;
-    }
-    stage_line("cobyla", t, started, rounds);
-  };
-
-  switch (options.algorithm) {
-    case Algorithm::kPipeline: {
-      run_global(Algorithm::kIsres, remaining_budget / kGlobalShare, instances, global_deadline,
-                 "isres");
-      const long local = smooth ? (ctx.Remaining() * 4) / 5 : ctx.Remaining();
-      if (!ctx.Interrupted()) multistart(local, local_deadline);
-      if (smooth && !ctx.Interrupted() && ctx.Remaining() > 0)
-        run_ceres(ctx.Incumbent().design.front(), ctx.Remaining());
-      break;
-    }
-    case Algorithm::kIsres:
-    case Algorithm::kAuglagIsres:
-      run_global(options.algorithm, remaining_budget, instances, 0.0,
-                 std::string(ToString(options.algorithm)));
-      break;
-    case Algorithm::kCobyla:
-    case Algorithm::kAuglagBobyqa:  // local methods from the baseline: one instance
-      run_global(options.algorithm, remaining_budget, 1, 0.0,
-                 std::string(ToString(options.algorithm)));
-      break;
-    case Algorithm::kCeres:
-      if (!smooth)
-        throw InputError(channel ? channel->GetProblem().path : "", 0, "[simulation] switch",
-                         "the ceres algorithm needs smooth switching (sat or tanh), not sgn");
-      run_ceres(space.Baseline().front(), remaining_budget);
-      break;
-    case Algorithm::kRandom: {
-      internal::Trace t("random");
-      ctx.SetStage("random");
-      internal::RunRandomStage(ctx, remaining_budget, options.seed, t);
-      ctx.Merge(t);
-      out.stages.push_back("random: " + std::to_string(t.points.size()) + " evaluations");
-      break;
-    }
-  }
+  internal::StageKit kit(ctx, space, options, out, std::move(u0), remaining_budget, instances,
+                         smooth, global_deadline, local_deadline,
+                         channel ? channel->GetProblem().path : std::string());
+  Info(options.algorithm).run(kit);
 
   out.best = ctx.Incumbent();
   if (journaled && journaled->Replayed() > 0 && out.best.metrics.empty()) {

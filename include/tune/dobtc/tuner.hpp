@@ -39,9 +39,13 @@ enum class Algorithm {
   kCeres,         ///< Ceres least-squares refinement from the baseline (sat/tanh only)
   kRandom,        ///< uniform random search in the boxes (a yardstick)
 };
-/// The algorithm table, one row per algorithm, in the order help lists them: adding an
-/// algorithm is its enum value, its row here (tuner.cpp) and its case in TuneDesign's dispatch
-/// (the compiler warns about a missing case: no default). The report and the CLI read the rows.
+namespace internal {
+class StageKit;  // tuner.cpp: the stages a run function composes (global, multistart, ceres, random)
+}
+/// The algorithm table (the stage registry), one row per algorithm, in the order help lists
+/// them: adding an algorithm is its enum value and its row in tuner.cpp, with its run
+/// function there (an NLopt method also needs its NLopt mapping, nlopt_driver.cpp). TuneDesign
+/// calls the row's `run`; the report and the CLI read the other fields.
 struct AlgorithmInfo {
   Algorithm algorithm;
   std::string_view name;
@@ -50,6 +54,8 @@ struct AlgorithmInfo {
   bool seed_independent;
   /// Needs smooth switching (sat or tanh): the Ceres stage differentiates through the loop.
   bool needs_smooth_switching;
+  /// Runs the algorithm's stages on the budget left after the baseline and any warm start.
+  void (*run)(internal::StageKit& kit);
 };
 const std::vector<AlgorithmInfo>& Algorithms();
 const AlgorithmInfo& Info(Algorithm a);
