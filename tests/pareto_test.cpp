@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -229,6 +230,21 @@ TEST(Pareto, WithOnePointIsTuneAtTheUnconstrainedOptimum) {
   EXPECT_EQ(s.points[0].evaluation.design, t.best.design);
   EXPECT_EQ(s.points[0].objective, t.best.cost);  // re-simulated: the same bits
   EXPECT_EQ(s.evaluations, t.evaluations);
+}
+
+TEST(Pareto, WrappersHandTheCeresStageTheChannelObjectiveOnlyWhenScoredByIt) {
+  // The Ceres stage finds its smooth surrogate through PointEvaluator::ChannelObjective():
+  // the rungs scored by the objective refine it, the rung scored by the metric has none.
+  const Problem p = Preset("roll-constant-sat");
+  const ObjectiveEvaluator ev(p, 1);
+  EXPECT_EQ(ev.ChannelObjective(), &ev);
+  const MetricLimitedEvaluator by_objective(ev, "tv_per_s", Aggregate::kMean, 100.0,
+                                            MetricLimitedEvaluator::Cost::kObjective);
+  EXPECT_EQ(by_objective.ChannelObjective(), &ev);
+  const MetricLimitedEvaluator by_metric(ev, "tv_per_s", Aggregate::kMean,
+                                         std::numeric_limits<double>::infinity(),
+                                         MetricLimitedEvaluator::Cost::kMetric);
+  EXPECT_EQ(by_metric.ChannelObjective(), nullptr);
 }
 
 TEST(Pareto, PresetFrontIsFeasibleWhenResimulatedAndThreadIndependent) {

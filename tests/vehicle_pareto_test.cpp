@@ -81,7 +81,7 @@ TEST(VehiclePareto, FrontIsFeasibleNonDominatedAndThreadIndependent) {
     const VehicleObjectiveEvaluator ev(p, p.baseline, threads);
     o.threads = threads;
     runs.push_back(Pareto(ev, VehicleSearchSpace(p, p.baseline), VehicleParetoMetric(ev, o.metric),
-                          p.objective.aggregate, o, nullptr));
+                          p.objective.aggregate, o));
   }
   const ParetoSummary& s = runs[0];
   ASSERT_TRUE(s.found_feasible);

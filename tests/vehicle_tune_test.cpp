@@ -69,7 +69,7 @@ TEST(VehicleTune, SearchesOnlyListedChannelsAndIsThreadIndependent) {
     opt.budget = 24;
     opt.seed = 7;
     opt.threads = t + 1;
-    runs[t] = TuneDesign(ev, space, opt, nullptr);
+    runs[t] = TuneDesign(ev, space, opt);
   }
   ASSERT_EQ(runs[0].best.design.size(), 4u);
   EXPECT_EQ(runs[0].best.design, runs[1].best.design);

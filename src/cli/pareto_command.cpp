@@ -128,7 +128,7 @@ class VehicleFront : public FrontKind {
     const VehicleObjectiveEvaluator evaluator(p, p.baseline, threads_);
     const SearchSpace01 space = VehicleSearchSpace(p, p.baseline);
     return Pareto(evaluator, space, VehicleParetoMetric(evaluator, metric_),
-                  p.objective.aggregate, o, nullptr);
+                  p.objective.aggregate, o);
   }
   nlohmann::ordered_json GainsJson(const Design& d) const override {
     return VehicleGainsToJson(ToVehicleGains(d));

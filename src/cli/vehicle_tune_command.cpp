@@ -120,7 +120,7 @@ class VehicleTuneJob : public TuneJob {
   TuneSummary Run(const TuneOptions& options) const override {
     TuneOptions opt = options;
     if (!gains_from_.empty()) opt.warm_start.push_back(ToDesign(start_));
-    return TuneDesign(*evaluator_, space_, opt, nullptr);
+    return TuneDesign(*evaluator_, space_, opt);
   }
 
   std::string HistoryHeader() const override {

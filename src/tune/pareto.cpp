@@ -304,15 +304,14 @@ BaselinePlacement PlaceBaseline(const Evaluation& baseline, double baseline_metr
 // ---- the ladder ------------------------------------------------------------------------------
 
 ParetoSummary Pareto(const PointEvaluator& evaluator, const SearchSpace01& space,
-                     Aggregate aggregate, const ParetoOptions& options,
-                     const ObjectiveEvaluator* simulation) {
+                     Aggregate aggregate, const ParetoOptions& options) {
   return Pareto(evaluator, space, ChannelParetoMetric(options.metric, aggregate), aggregate,
-                options, simulation);
+                options);
 }
 
 ParetoSummary Pareto(const PointEvaluator& evaluator, const SearchSpace01& space,
                      const ParetoMetric& metric, Aggregate aggregate,
-                     const ParetoOptions& options, const ObjectiveEvaluator* simulation) {
+                     const ParetoOptions& options) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
@@ -338,7 +337,7 @@ ParetoSummary Pareto(const PointEvaluator& evaluator, const SearchSpace01& space
   int run_index = 0;
   // One Tune run of the ladder on `ev`, its progress forwarded with the ladder's totals.
   auto run = [&](const PointEvaluator& ev, const std::string& name, long budget,
-                 std::vector<Design> starts, const ObjectiveEvaluator* sim) {
+                 std::vector<Design> starts) {
     ++run_index;
     TuneOptions to;
     to.algorithm = options.algorithm;
@@ -361,7 +360,7 @@ ParetoSummary Pareto(const PointEvaluator& evaluator, const SearchSpace01& space
         pp.tune = p;
         options.progress(pp);
       };
-    TuneSummary s = TuneDesign(ev, space, to, sim);
+    TuneSummary s = TuneDesign(ev, space, to);
     used += s.evaluations;
     return s;
   };
@@ -390,14 +389,14 @@ ParetoSummary Pareto(const PointEvaluator& evaluator, const SearchSpace01& space
   bool floor_rung_feasible = false;  // the last rung (limit m_lo) ran and found a point
   // Rung 0: tune as is.
   const long first = n == 1 ? options.budget : options.budget - share * (runs - 1);
-  const TuneSummary top = run(evaluator, "unconstrained", first, {}, simulation);
+  const TuneSummary top = run(evaluator, "unconstrained", first, {});
   record("unconstrained", kInf, top);
   if (top.found_feasible && n > 1 && !interrupted()) {
     const double m_hi = metric.value(top.best);
     // Rung min: the smallest feasible metric (Ceres is skipped: its surrogate is tracking).
     const MetricLimitedEvaluator min_ev(evaluator, metric, kInf,
                                         MetricLimitedEvaluator::Cost::kMetric);
-    const TuneSummary low = run(min_ev, "min " + metric.name, share, {top.best.design}, nullptr);
+    const TuneSummary low = run(min_ev, "min " + metric.name, share, {top.best.design});
     record("min " + metric.name, kInf, low);
     const Design floor_design = low.found_feasible ? low.best.design : top.best.design;
     const double m_lo = low.found_feasible ? metric.value(low.best) : m_hi;
@@ -413,7 +412,7 @@ ParetoSummary Pareto(const PointEvaluator& evaluator, const SearchSpace01& space
         const std::string name = metric.name + " <= " + Num(eps, 6);
         const MetricLimitedEvaluator ev(evaluator, metric, eps,
                                         MetricLimitedEvaluator::Cost::kObjective);
-        const TuneSummary s = run(ev, name, share, {previous, floor_design}, simulation);
+        const TuneSummary s = run(ev, name, share, {previous, floor_design});
         record(name, eps, s);
         if (s.found_feasible) previous = s.best.design;
         floor_rung_feasible = i == n - 1 && s.found_feasible;
@@ -507,7 +506,7 @@ ParetoSummary Pareto(const Problem& problem, const ParetoOptions& options) {
     throw InputError(problem.path, 0, "[search]",
                      "nothing to search: give at least one gain a [lo, hi] box");
   const ObjectiveEvaluator evaluator(problem, options.threads);
-  return Pareto(evaluator, space, problem.objective.aggregate, options, &evaluator);
+  return Pareto(evaluator, space, problem.objective.aggregate, options);
 }
 
 }  // namespace dobtc

@@ -412,11 +412,12 @@ TuneSummary Tune(const Problem& problem, const TuneOptions& options) {
   CheckTuneInputs(problem, options);
   const SearchSpace01 space(problem.search, problem.baseline);
   const ObjectiveEvaluator evaluator(problem, options.threads);
-  return TuneDesign(evaluator, space, options, &evaluator);
+  return TuneDesign(evaluator, space, options);
 }
 
 TuneSummary TuneDesign(const PointEvaluator& inner, const SearchSpace01& space,
-                       const TuneOptions& options, const ObjectiveEvaluator* channel) {
+                       const TuneOptions& options) {
+  const ObjectiveEvaluator* channel = inner.ChannelObjective();
   if (options.budget < 1) throw std::invalid_argument("TuneOptions::budget must be >= 1");
   if (space.Dimension() == 0)
     throw InputError("", 0, "[search]", "nothing to search: give at least one gain a [lo, hi] box");

@@ -85,6 +85,9 @@ class JournalingEvaluator : public PointEvaluator {
   /// Forwarded: the tuner sizes its batches (and its instance count) from it, so a resumed
   /// run must see the same number as the killed one.
   int LanesPerEvaluation() const override { return inner_.LanesPerEvaluation(); }
+  const ObjectiveEvaluator* ChannelObjective() const override {
+    return inner_.ChannelObjective();
+  }
 
   /// Calls answered from the journal, and how many of them came in the journal's own order
   /// (all of them when the search evaluates in a deterministic order).

@@ -49,6 +49,8 @@ struct Evaluation {
 /// Evaluate(ds[i]). The tuner calls them from one thread at a time, in an order that depends
 /// only on the seed and the budget (not on threads or timing, unless a time limit or Ctrl-C
 /// cuts the run), so a wrapper may record and replay them in order.
+class ObjectiveEvaluator;
+
 class PointEvaluator {
  public:
   virtual ~PointEvaluator() = default;
@@ -62,6 +64,10 @@ class PointEvaluator {
   /// Rollouts one evaluation costs (batch lanes it fills: scenarios for a channel problem).
   /// The tuner sizes its batches from it; it must not depend on the thread count.
   virtual int LanesPerEvaluation() const { return 1; }
+  /// The simulation-backed channel objective that scores these points, for the stages that
+  /// need more than point costs (the Ceres stage differentiates through its rollouts: its
+  /// smooth surrogate); null if there is none (a vehicle, a metric-scored rung, a test).
+  virtual const ObjectiveEvaluator* ChannelObjective() const { return nullptr; }
 };
 
 class ObjectiveEvaluator : public PointEvaluator {
@@ -75,6 +81,7 @@ class ObjectiveEvaluator : public PointEvaluator {
   /// All points' rollouts in one batch-kernel call (packs of 8 rollouts, both cores).
   std::vector<Evaluation> EvaluateMany(const std::vector<Design>& designs) const override;
   /// Scores precomputed rollouts (metrics per scenario) of `gains`.
+  const ObjectiveEvaluator* ChannelObjective() const override { return this; }
   Evaluation Score(const Gains& gains, std::vector<Metrics> metrics) const;
 
   /// The cost of one scenario's metrics (weighted, normalised), +inf if diverged.

@@ -98,6 +98,11 @@ class MetricLimitedEvaluator : public PointEvaluator {
   Evaluation Evaluate(const Design& design) const override;
   std::vector<Evaluation> EvaluateMany(const std::vector<Design>& designs) const override;
   int LanesPerEvaluation() const override { return base_.LanesPerEvaluation(); }
+  /// The base's when scored by the objective (the Ceres stage refines that objective); none
+  /// when scored by the metric.
+  const ObjectiveEvaluator* ChannelObjective() const override {
+    return cost_ == Cost::kObjective ? base_.ChannelObjective() : nullptr;
+  }
   const std::vector<std::string>& ConstraintNames() const override { return names_; }
   const Evaluation& Baseline() const override { return baseline_; }
 
@@ -183,17 +188,16 @@ struct ParetoSummary {
   std::string termination;
 };
 
-/// Runs the ladder on any evaluator and design space (`simulation` as for TuneDesign: the
-/// Ceres stage needs it).
+/// Runs the ladder on any evaluator and design space (the Ceres stage runs where
+/// evaluator.ChannelObjective() is a channel objective with smooth switching).
 /// The metric is read from Evaluation::metrics, aggregated by `aggregate`. Throws InputError
 /// for bad options (naming --points, --budget).
 ParetoSummary Pareto(const PointEvaluator& evaluator, const SearchSpace01& space,
-                     Aggregate aggregate, const ParetoOptions& options,
-                     const ObjectiveEvaluator* simulation = nullptr);
+                     Aggregate aggregate, const ParetoOptions& options);
 /// The same with any metric (options.metric is not read; metric.name names it).
 ParetoSummary Pareto(const PointEvaluator& evaluator, const SearchSpace01& space,
                      const ParetoMetric& metric, Aggregate aggregate,
-                     const ParetoOptions& options, const ObjectiveEvaluator* simulation);
+                     const ParetoOptions& options);
 /// The ladder on a channel problem: one ObjectiveEvaluator for every rung.
 ParetoSummary Pareto(const Problem& problem, const ParetoOptions& options);
 

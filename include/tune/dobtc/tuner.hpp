@@ -131,11 +131,11 @@ void CheckTuneInputs(const Problem& problem, const TuneOptions& options);
 TuneSummary Tune(const Problem& problem, const TuneOptions& options);
 
 /// Runs the search over any design space: `evaluator` scores the designs of `space` (a
-/// vehicle's, a replay of recorded evaluations, ...). `channel` is the simulation-backed
-/// evaluator of a channel problem with smooth switching, which the Ceres stage needs; without
-/// it the pipeline skips Ceres and the ceres algorithm throws InputError. Throws InputError if
+/// vehicle's, a replay of recorded evaluations, ...). The Ceres stage runs on
+/// evaluator.ChannelObjective(), a channel objective with smooth switching; without one the
+/// pipeline skips Ceres and the ceres algorithm throws InputError. Throws InputError if
 /// the space has no dimension; std::invalid_argument if a warm-start design has the wrong size.
 TuneSummary TuneDesign(const PointEvaluator& evaluator, const SearchSpace01& space,
-                       const TuneOptions& options, const ObjectiveEvaluator* channel = nullptr);
+                       const TuneOptions& options);
 
 }  // namespace dobtc
