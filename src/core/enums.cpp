@@ -3,6 +3,8 @@
 #include <array>
 #include <utility>
 
+#include "dobtc/disturbance.hpp"
+
 namespace dobtc {
 namespace {
 
@@ -20,10 +22,12 @@ constexpr Table<Quadrature, 4> kQuadratures{{{Quadrature::kSimpson, "simpson"},
 constexpr Table<SwitchFunction, 3> kSwitches{{{SwitchFunction::kSgn, "sgn"},
                                               {SwitchFunction::kSat, "sat"},
                                               {SwitchFunction::kTanh, "tanh"}}};
-constexpr Table<Family, 4> kFamilies{{{Family::kConstant, "constant"},
-                                      {Family::kRamp, "ramp"},
-                                      {Family::kParabolic, "parabolic"},
-                                      {Family::kChirp, "chirp"}}};
+// The families' names come from their table (disturbance.hpp), where a family is defined.
+template <std::size_t... I>
+constexpr Table<Family, sizeof...(I)> FamilyNameTable(std::index_sequence<I...>) {
+  return {{{kFamilyTable[I].family, kFamilyTable[I].name}...}};
+}
+constexpr auto kFamilies = FamilyNameTable(std::make_index_sequence<kFamilyTable.size()>{});
 
 template <typename E, std::size_t N>
 std::string_view Name(const Table<E, N>& t, E e) {

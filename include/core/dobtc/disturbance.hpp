@@ -92,14 +92,15 @@ inline constexpr std::array<DisturbanceParameter, 8> kDisturbanceParameters{{
 /// (enums), its preset and its coefficients (disturbance.cpp).
 struct FamilyInfo {
   Family family;
+  std::string_view name;           ///< as in problem files and JSON ("chirp")
   std::array<int, 5> parameters;  ///< indices into kDisturbanceParameters
   int count;                      ///< how many of `parameters` are used
 };
 inline constexpr std::array<FamilyInfo, 4> kFamilyTable{{
-    {Family::kConstant, {0}, 1},
-    {Family::kRamp, {0, 1}, 2},
-    {Family::kParabolic, {0, 1, 2}, 3},
-    {Family::kChirp, {3, 4, 5, 6, 7}, 5},
+    {Family::kConstant, "constant", {0}, 1},
+    {Family::kRamp, "ramp", {0, 1}, 2},
+    {Family::kParabolic, "parabolic", {0, 1, 2}, 3},
+    {Family::kChirp, "chirp", {3, 4, 5, 6, 7}, 5},
 }};
 
 /// The parameters of a family, in draw order (e.g. d0, d1 for ramp).
