@@ -20,6 +20,7 @@
 #include <Eigen/Eigenvalues>
 #include <nlohmann/json.hpp>
 
+#include "dobtc/criterion_notes.hpp"
 #include "dobtc/observer.hpp"
 #include "dobtc/problem.hpp"
 #include "support/cli_runner.hpp"
@@ -225,8 +226,9 @@ TEST(CheckGains, C1ReportsRootsSlowestTimeConstantAndTheMisprint) {
   EXPECT_NEAR(c1->margin, 1, kExact * 10);
   EXPECT_NEAR(r.slowest_time_constant, 1.0, kExact * 10);
   ASSERT_EQ(r.observer_roots.size(), 3u);
-  EXPECT_NE(c1->note.find("eq. 6 as printed is misprinted"), std::string::npos);
-  EXPECT_NE(c1->note.find("s^{q+1} + Gamma_0 s^q + ... + Gamma_q"), std::string::npos);
+  EXPECT_EQ(c1->detail.hurwitz, CriterionDetail::Hurwitz::kHurwitz);
+  EXPECT_NE(CriterionNote(*c1).find("eq. 6 as printed is misprinted"), std::string::npos);
+  EXPECT_NE(CriterionNote(*c1).find("s^{q+1} + Gamma_0 s^q + ... + Gamma_q"), std::string::npos);
 }
 
 TEST(CheckGains, C1FailsOnTheMarginalCaseWithZeroMargin) {
@@ -272,7 +274,8 @@ TEST(CheckGains, C4TakesTheSmallestOfTheGainsAndEta) {
   const Criterion c4 = *CheckGains(p.Setup(), MakeGains(1, -1, 25, 5, {600, 20})).Find(CriterionId::kC4);  // a copy: the report is a temporary
   EXPECT_DOUBLE_EQ(c4.margin, -2);
   EXPECT_FALSE(c4.holds);
-  EXPECT_NE(c4.note.find("eta = -2"), std::string::npos) << c4.note;
+  EXPECT_EQ(c4.detail.smallest, static_cast<std::size_t>(PositivityItem::kEta));
+  EXPECT_NE(CriterionNote(c4).find("eta = -2"), std::string::npos) << CriterionNote(c4);
   EXPECT_FALSE(CheckGains(p.Setup(), MakeGains(5, 0.1, 25, 5, {600, 0})).Find(CriterionId::kC4)->holds);
 }
 
@@ -286,15 +289,19 @@ TEST(CheckGains, C5FlagsThePrintedFplusAndNamesThePseudoInverse) {
   EXPECT_FALSE(c5.holds);
   EXPECT_NEAR(c5.value, 11.2, 1e-12);  // 1.6 * 4 + 0.8 * 6
   EXPECT_NEAR(c5.margin, 1e-9 - 10.2, 1e-12);
-  EXPECT_NE(c5.note.find("not the pseudo-inverse"), std::string::npos) << c5.note;
-  EXPECT_NE(c5.note.find("[1/13, 3/26]"), std::string::npos) << c5.note;
+  EXPECT_EQ(c5.detail.fplus, CriterionDetail::Fplus::kNotLeftInverse);
+  EXPECT_NE(CriterionNote(c5).find("not the pseudo-inverse"), std::string::npos) << CriterionNote(c5);
+  EXPECT_NE(CriterionNote(c5).find("[1/13, 3/26]"), std::string::npos) << CriterionNote(c5);
 
   const Problem stated = MakeProblem("", "Fplus = [0.07692307692307693, 0.11538461538461539]\n");
   EXPECT_TRUE(CheckGains(stated.Setup(), stated.baseline).Find(CriterionId::kC5)->holds);
+  EXPECT_EQ(CheckGains(stated.Setup(), stated.baseline).Find(CriterionId::kC5)->detail.fplus,
+            CriterionDetail::Fplus::kPseudoInverse);
   const Problem left = MakeProblem("", "Fplus = [0.25, 0.0]\n");  // F+ F = 1, not Moore-Penrose
   const Criterion l5 = *CheckGains(left.Setup(), left.baseline).Find(CriterionId::kC5);  // a copy: the report is a temporary
   EXPECT_TRUE(l5.holds);
-  EXPECT_NE(l5.note.find("left inverse"), std::string::npos) << l5.note;
+  EXPECT_EQ(l5.detail.fplus, CriterionDetail::Fplus::kLeftInverse);
+  EXPECT_NE(CriterionNote(l5).find("left inverse"), std::string::npos) << CriterionNote(l5);
 }
 
 TEST(CheckGains, D1IsTheSampledReachingLawBound) {
@@ -418,7 +425,8 @@ TEST(ObserverSpectralRadius, CatchesHurwitzGainsThatAreUnstableAtTheSamplePeriod
   EXPECT_FALSE(r1.Find(CriterionId::kD2)->holds);
   EXPECT_NEAR(r1.Find(CriterionId::kD2)->value, slow, 0.0);
   EXPECT_FALSE(r1.Find(CriterionId::kC6)->holds);
-  EXPECT_NE(r1.Find(CriterionId::kC6)->note.find("diverged"), std::string::npos);
+  EXPECT_EQ(r1.Find(CriterionId::kC6)->detail.attitude, CriterionDetail::Attitude::kDiverged);
+  EXPECT_NE(CriterionNote(*r1.Find(CriterionId::kC6)).find("diverged"), std::string::npos);
   const Problem p2 = MakeProblem("h = 1e-4\nT = 1.0\nswitch = \"sat\"\n");
   const StabilityReport r2 = CheckStability(p2.Setup(), p2.scenarios, g, 1);
   EXPECT_TRUE(r2.Find(CriterionId::kD2)->holds);
@@ -480,8 +488,9 @@ TEST(ObserverSpectralRadius, UsesTheReducedStateWithoutArtefactModes) {
   SimulationOptions w = s;
   w.quadrature = Quadrature::kSimpsonWindow;
   EXPECT_EQ(ObserverSpectralRadius(w, g), ObserverSpectralRadius(s, g));
-  EXPECT_NE(CheckGains(MakeProblem("quadrature = \"simpson-window\"\n").Setup(), g).Find(CriterionId::kD2)->note.find(
-                "simpson-window checked with the simpson"),
+  EXPECT_NE(CriterionNote(*CheckGains(MakeProblem("quadrature = \"simpson-window\"\n").Setup(), g)
+                                .Find(CriterionId::kD2))
+                .find("simpson-window checked with the simpson"),
             std::string::npos);
   EXPECT_THROW(ObserverStepMap(s, g, 1), std::invalid_argument);
 }

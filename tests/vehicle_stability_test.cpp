@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "dobtc/criterion_notes.hpp"
 #include "dobtc/vehicle_problem.hpp"
 
 namespace dobtc {
@@ -89,8 +90,10 @@ count = 2
   EXPECT_DOUBLE_EQ(c.margin, 1.5707963267948966 - 0.4);
   c = VehicleAttitudeCriterion({Rollout(0.1, 0.4, 0), Rollout(0, 0, 0, true)}, p);
   EXPECT_FALSE(c.holds);
-  EXPECT_NE(c.note.find("scenario 0 on plant 1 diverged at t = 0.5 s"), std::string::npos)
-      << c.note;
+  EXPECT_EQ(c.detail.diverged_scenario, 0u);
+  EXPECT_EQ(c.detail.diverged_plant, 1u);
+  EXPECT_NE(CriterionNote(c).find("scenario 0 on plant 1 diverged at t = 0.5 s"), std::string::npos)
+      << CriterionNote(c);
 }
 
 TEST(VehicleCheck, EachChannelGetsTheCriteriaOfItsDecoupledView) {

@@ -22,6 +22,7 @@
 
 #include "commands.hpp"
 #include "search_run.hpp"
+#include "dobtc/criterion_notes.hpp"
 #include "dobtc/errors.hpp"
 #include "dobtc/evaluation_journal.hpp"
 #include "dobtc/format.hpp"

@@ -11,6 +11,7 @@
 
 #include "commands.hpp"
 #include "dobtc/atomic_file.hpp"
+#include "dobtc/criterion_notes.hpp"
 #include "dobtc/errors.hpp"
 #include "dobtc/json_io.hpp"
 #include "dobtc/vehicle_json.hpp"
@@ -236,7 +237,7 @@ std::string CriteriaTable(const std::vector<Criterion>& criteria) {
   for (const Criterion& k : criteria) {
     std::snprintf(buf, sizeof buf, "    %-3s %-5s %13s %13s  %s\n", std::string(k.Name()).c_str(),
                   k.holds ? "yes" : "NO", Num(k.value).c_str(), Num(k.margin).c_str(),
-                  k.note.c_str());
+                  CriterionNote(k).c_str());
     out += buf;
   }
   return out;

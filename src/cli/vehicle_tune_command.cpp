@@ -14,6 +14,7 @@
 #include "commands.hpp"
 #include "search_run.hpp"
 #include "vehicle_commands.hpp"
+#include "dobtc/criterion_notes.hpp"
 #include "dobtc/errors.hpp"
 #include "dobtc/json_io.hpp"
 #include "dobtc/vehicle_json.hpp"

@@ -4,17 +4,15 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
+#include <complex>
 #include <limits>
-#include <numeric>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include <Eigen/Eigenvalues>
 
 #include "dobtc/batch.hpp"
-#include "dobtc/format.hpp"
 #include "dobtc/observer.hpp"
 
 namespace dobtc {
@@ -46,20 +44,14 @@ constexpr double kRadiusMarginalTolerance = 1e-12;
 constexpr double kReachingLawBound = 2.0;
 /// C6 (Assumption 3): |roll|, |pitch| < pi/2 [rad].
 constexpr double kAttitudeBound = kPi / 2.0;
-/// eq. (54) as printed: F+ = [1.6, 0.8] for F = [4, 6] (F+ F = 11.2, not a pseudo-inverse).
-constexpr double kPrintedFplus[2] = {1.6, 0.8};
 
-std::string Num(double x) { return FormatNumber(x); }
-
-std::string Pair(double a, double b) { return "[" + Num(a) + ", " + Num(b) + "]"; }
-
-Criterion Make(CriterionId id, double value, double margin, std::string note) {
+Criterion Make(CriterionId id, double value, double margin, CriterionDetail detail = {}) {
   Criterion c;
   c.id = id;
   c.value = value;
   c.margin = margin;
   c.holds = margin > 0.0;  // false for NaN too
-  c.note = std::move(note);
+  c.detail = std::move(detail);
   return c;
 }
 
@@ -108,30 +100,6 @@ double SpectralRadius(const Eigen::MatrixXd& M) {
   return es.eigenvalues().cwiseAbs().maxCoeff();
 }
 
-// ---- C5: printing F+ ---------------------------------------------------------------------
-
-/// F+ = F^T / (F^T F) as exact fractions when F is integral (e.g. [1/13, 3/26]), else "".
-std::string PseudoInverseFractions(const std::array<double, 2>& F) {
-  constexpr double kMaxExact = 1e6;  // keeps F^T F an exact integer in double
-  for (double f : F)
-    if (f != std::round(f) || std::fabs(f) > kMaxExact) return "";
-  const long a = std::lround(F[0]), b = std::lround(F[1]);
-  const long den = a * a + b * b;
-  auto frac = [den](long num) {
-    if (num == 0) return std::string("0");
-    const long g = std::gcd(std::labs(num), den);
-    const long n = num / g, d = den / g;
-    return d == 1 ? std::to_string(n) : std::to_string(n) + "/" + std::to_string(d);
-  };
-  return "[" + frac(a) + ", " + frac(b) + "]";
-}
-
-std::string TruePseudoInverse(const std::array<double, 2>& F) {
-  const std::array<double, 2> P = PseudoInverse(F);
-  const std::string exact = PseudoInverseFractions(F);
-  return exact.empty() ? Pair(P[0], P[1]) : exact + " = " + Pair(P[0], P[1]);
-}
-
 // ---- the criteria ------------------------------------------------------------------------
 
 Criterion CheckHurwitz(const Gains& gains, StabilityReport* report) {
@@ -151,148 +119,115 @@ Criterion CheckHurwitz(const Gains& gains, StabilityReport* report) {
   double margin = -max_re;
   if (!holds) margin = on_axis ? 0.0 : std::min(margin, 0.0) + 0.0;  // + 0.0: no -0
   report->slowest_time_constant = holds ? 1.0 / min_abs_re : kInf;
-  std::string status;
-  if (rh.marginal)
-    status = "marginal: a zero in the Routh first column (roots on the imaginary axis)";
-  else if (!rh.hurwitz)
-    status = "not Hurwitz: " + std::to_string(rh.sign_changes) +
-             " right-half-plane root(s) (Routh sign changes)";
-  else if (!holds)
-    status = "marginal: a root with |Re| below " + Num(kRootRealTolerance) + " x |root|";
-  else
-    status = "Hurwitz (Routh first column all > 0)";
-  return Make(CriterionId::kC1, max_re, margin,
-              status + "; eq. 6 as printed is misprinted; checked p(s) = s^{q+1} + Gamma_0 s^q "
-                       "+ ... + Gamma_q (SPEC 3)");
+  using H = CriterionDetail::Hurwitz;
+  CriterionDetail d;
+  d.hurwitz = rh.marginal ? H::kRouthMarginal
+              : !rh.hurwitz ? H::kNotHurwitz
+              : !holds     ? H::kRootOnAxis
+                           : H::kHurwitz;
+  d.sign_changes = rh.sign_changes;
+  d.root_tolerance = kRootRealTolerance;
+  return Make(CriterionId::kC1, max_re, margin, std::move(d));
 }
 
 Criterion CheckGammaBar(const Gains& gains) {
   // eq. (22), (49), (53): Gamma_bar = Gamma_0 - sum_{j>=1} Gamma_j^2 - 1/2 > 0.
   double gamma_bar = gains.Gamma.at(0) - 0.5;
   for (std::size_t j = 1; j < gains.Gamma.size(); ++j) gamma_bar -= gains.Gamma[j] * gains.Gamma[j];
-  return Make(CriterionId::kC2, gamma_bar, gamma_bar,
-              "Gamma_bar = Gamma_0 - sum_{j>=1} Gamma_j^2 - 1/2 > 0 (eq. 22, 49, 53)");
+  return Make(CriterionId::kC2, gamma_bar, gamma_bar);
 }
 
 Criterion CheckReachingGains(const Gains& gains) {
   // eq. (25), (49), (53): K > (L^2 + 1)/2.
   const double bound = (gains.L * gains.L + 1.0) / 2.0;
-  return Make(CriterionId::kC3, gains.K, gains.K - bound,
-              "K > (L^2 + 1)/2 = " + Num(bound) + " (eq. 25, 49, 53)");
+  CriterionDetail d;
+  d.bound = bound;
+  return Make(CriterionId::kC3, gains.K, gains.K - bound, std::move(d));
 }
 
 Criterion CheckPositivity(const Gains& gains, const ChannelModel& model) {
   // eq. (12)-(14): delta1, delta2, K, L, eta = delta1 F11 + delta2 F21 and Gamma_j all > 0.
-  std::vector<std::pair<std::string, double>> items{
-      {"delta1", gains.delta1}, {"delta2", gains.delta2}, {"K", gains.K}, {"L", gains.L},
-      {"eta", gains.Eta(model.F11, model.F21)}};
-  for (std::size_t j = 0; j < gains.Gamma.size(); ++j)
-    items.emplace_back("Gamma_" + std::to_string(j), gains.Gamma[j]);
-  std::size_t imin = 0;
-  std::string bad;
+  // In PositivityItem order.
+  CriterionDetail d;
+  d.positivity = {gains.delta1, gains.delta2, gains.K, gains.L, gains.Eta(model.F11, model.F21)};
+  d.positivity.insert(d.positivity.end(), gains.Gamma.begin(), gains.Gamma.end());
+  const std::vector<double>& items = d.positivity;
   for (std::size_t i = 0; i < items.size(); ++i) {
-    if (items[i].second < items[imin].second) imin = i;
-    if (!(items[i].second > 0.0))
-      bad += (bad.empty() ? "" : ", ") + items[i].first + " = " + Num(items[i].second);
+    if (items[i] < items[d.smallest]) d.smallest = i;
+    if (!(items[i] > 0.0)) d.not_positive.push_back(i);
   }
-  const double m = items[imin].second;
-  std::string note = "delta1, delta2, K, L, eta = delta1 F11 + delta2 F21, Gamma_j > 0 "
-                     "(eq. 12-14); smallest: " + items[imin].first + " = " + Num(m);
-  if (!bad.empty()) note += "; not positive: " + bad;
-  return Make(CriterionId::kC4, m, m, note);
+  const double m = items[d.smallest];
+  return Make(CriterionId::kC4, m, m, std::move(d));
 }
 
 Criterion CheckPseudoInverse(const ChannelModel& model) {
   // eq. (54): F+ F = 1 for the F+ the observer uses.
   const double FpF = model.Fp1 * model.F11 + model.Fp2 * model.F21;
   const double margin = kPseudoInverseTolerance - std::fabs(FpF - 1.0);
-  const std::array<double, 2> Fv{model.F11, model.F21};
-  const std::array<double, 2> P = PseudoInverse(Fv);
-  const std::string F = Pair(Fv[0], Fv[1]);
-  std::string note;
-  if (!model.fplus_stated) {
-    note = "F+ = " + TruePseudoInverse(Fv) + ", the pseudo-inverse of F = " + F +
-           " (F+ F = 1, eq. 54; the printed " + Pair(kPrintedFplus[0], kPrintedFplus[1]) +
-           " is not one)";
-  } else {
-    const std::string stated = "stated F+ = " + Pair(model.Fp1, model.Fp2);
-    const double dist = std::hypot(model.Fp1 - P[0], model.Fp2 - P[1]);
-    if (dist <= kPseudoInverseTolerance * std::hypot(P[0], P[1]))
-      note = stated + " is the pseudo-inverse of F = " + F + " (F+ F = 1, eq. 54)";
-    else if (margin > 0.0)
-      note = stated + " is a left inverse of F = " + F + " (F+ F = 1, all the observer needs) "
-             "but not the pseudo-inverse " + TruePseudoInverse(Fv) + " (eq. 54)";
-    else
-      note = stated + " is not the pseudo-inverse of F = " + F + ": F+ F = " + Num(FpF) +
-             " != 1; the pseudo-inverse is " + TruePseudoInverse(Fv) + " (eq. 54)";
-  }
-  return Make(CriterionId::kC5, FpF, margin, note);
+  using C = CriterionDetail::Fplus;
+  CriterionDetail d;
+  d.F = {model.F11, model.F21};
+  d.stated_fplus = {model.Fp1, model.Fp2};
+  const std::array<double, 2>& P = d.pseudo_inverse = PseudoInverse(d.F);
+  if (!model.fplus_stated)
+    d.fplus = C::kComputed;
+  else if (std::hypot(model.Fp1 - P[0], model.Fp2 - P[1]) <=
+           kPseudoInverseTolerance * std::hypot(P[0], P[1]))
+    d.fplus = C::kPseudoInverse;
+  else
+    d.fplus = margin > 0.0 ? C::kLeftInverse : C::kNotLeftInverse;
+  return Make(CriterionId::kC5, FpF, margin, std::move(d));
 }
 
 Criterion CheckAttitude(const LoopSetup& setup, const std::vector<Disturbance>& scenarios,
                         const Gains& gains, int threads) {
   // Assumption 3: |roll|, |pitch| < pi/2 along the trajectory.
-  const std::string channel(ToString(setup.model.channel));
-  if (setup.model.channel != Channel::kRoll && setup.model.channel != Channel::kPitch)
-    return Make(CriterionId::kC6, 0.0, kAttitudeBound,
-                "decoupled mode: roll and pitch stay 0 in the " + channel +
-                    " channel, so |roll|, |pitch| < pi/2 holds (Assumption 3; not simulated)");
+  using A = CriterionDetail::Attitude;
+  CriterionDetail d;
+  d.channel = setup.model.channel;
+  if (setup.model.channel != Channel::kRoll && setup.model.channel != Channel::kPitch) {
+    d.attitude = A::kDecoupled;
+    return Make(CriterionId::kC6, 0.0, kAttitudeBound, std::move(d));
+  }
   const std::vector<Metrics> metrics = SimulateBatch(setup, {gains}, scenarios,
                                                      BatchOptions{threads, false});
+  d.rollouts = metrics.size();
+  d.T = setup.sim.T;
   double worst = 0.0;
   for (std::size_t i = 0; i < metrics.size(); ++i) {
-    if (metrics[i].diverged)
-      return Make(CriterionId::kC6, kInf, -kInf,
-                  "the rollout of scenario " + std::to_string(i) + " (" +
-                      std::string(ToString(scenarios[i].family)) + ") diverged at t = " +
-                      Num(metrics[i].diverged_at) + " s, so |" + channel +
-                      "| < pi/2 fails (Assumption 3)");
+    if (metrics[i].diverged) {
+      d.attitude = A::kDiverged;
+      d.diverged_scenario = i;
+      d.diverged_family = scenarios[i].family;
+      d.diverged_at = metrics[i].diverged_at;
+      return Make(CriterionId::kC6, kInf, -kInf, std::move(d));
+    }
     worst = std::max(worst, metrics[i].xa_max_abs);
   }
-  return Make(CriterionId::kC6, worst, kAttitudeBound - worst,
-              "max |" + channel + "| = " + Num(worst) + " rad over " +
-                  std::to_string(metrics.size()) + " simulated scenario(s) (T = " +
-                  Num(setup.sim.T) + " s) < pi/2 (Assumption 3)");
+  d.attitude = A::kSimulated;
+  return Make(CriterionId::kC6, worst, kAttitudeBound - worst, std::move(d));
 }
 
 Criterion CheckSampledReachingLaw(const Gains& gains, const SimulationOptions& sim) {
   // Not in the paper. Inside the boundary layer (sat, tanh: slope 1/phi at 0) the sampled
   // reaching law is zeta_{k+1} ~ (1 - h (K + L/phi)) zeta_k; with sgn the linear part is K.
-  if (sim.switch_function == SwitchFunction::kSgn) {
-    const double v = gains.K * sim.h;
-    return Make(CriterionId::kD1, v, kReachingLawBound - v,
-                "sampled reaching law (not in the paper): K h < 2 for sgn, h = " + Num(sim.h));
-  }
-  const double v = (gains.K + gains.L / sim.phi) * sim.h;
-  return Make(CriterionId::kD1, v, kReachingLawBound - v,
-              "sampled reaching law (not in the paper): (K + L/phi) h < 2 for " +
-                  std::string(ToString(sim.switch_function)) + ", h = " + Num(sim.h) +
-                  ", phi = " + Num(sim.phi));
+  CriterionDetail d;
+  d.switch_function = sim.switch_function;
+  d.h = sim.h;
+  d.phi = sim.phi;
+  const double v = sim.switch_function == SwitchFunction::kSgn
+                       ? gains.K * sim.h
+                       : (gains.K + gains.L / sim.phi) * sim.h;
+  return Make(CriterionId::kD1, v, kReachingLawBound - v, std::move(d));
 }
 
 Criterion CheckObserverRadius(const Gains& gains, const SimulationOptions& sim) {
   const double r = ObserverSpectralRadius(sim, gains);
-  std::string how;
-  switch (sim.quadrature) {
-    case Quadrature::kSimpson:
-      how = "Euler z + simpson: 2-step (even/odd) map, radius square-rooted";
-      break;
-    case Quadrature::kSimpsonWindow:
-      how = "Euler z + simpson-window checked with the simpson 2-step map (the window ring "
-            "would make the state thousands-dimensional)";
-      break;
-    case Quadrature::kTrapezoid:
-      how = "Euler z + trapezoid: 1-step map";
-      break;
-    case Quadrature::kEuler:
-      how = "Euler z + euler: 1-step map";
-      break;
-  }
-  const bool marginal = std::fabs(1.0 - r) <= kRadiusMarginalTolerance;
-  return Make(CriterionId::kD2, r, marginal ? 0.0 : 1.0 - r,
-              std::string(marginal ? "marginal (radius 1 to rounding): " : "") +
-                  "spectral radius of the sampled observer's error map < 1 at h = " +
-                  Num(sim.h) + " (not in the paper; " + how + ")");
+  CriterionDetail d;
+  d.quadrature = sim.quadrature;
+  d.h = sim.h;
+  d.marginal = std::fabs(1.0 - r) <= kRadiusMarginalTolerance;
+  return Make(CriterionId::kD2, r, d.marginal ? 0.0 : 1.0 - r, std::move(d));
 }
 
 }  // namespace

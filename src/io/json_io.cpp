@@ -50,20 +50,6 @@ nlohmann::ordered_json JsonNumber(double x) {
   return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr);
 }
 
-nlohmann::ordered_json CriteriaToJson(const std::vector<Criterion>& criteria) {
-  nlohmann::ordered_json out = nlohmann::ordered_json::array();
-  for (const Criterion& k : criteria) {
-    nlohmann::ordered_json e;
-    e["id"] = std::string(k.Name());
-    e["holds"] = k.holds;
-    e["value"] = JsonNumber(k.value);
-    e["margin"] = JsonNumber(k.margin);
-    e["note"] = k.note;
-    out.push_back(e);
-  }
-  return out;
-}
-
 Gains GainsFromJson(const nlohmann::json& j, const std::string& where,
                     const std::string& key_prefix) {
   // Keys are named key_prefix + key ("roll.delta1" in a vehicle gains file).

@@ -1,5 +1,6 @@
 #include "dobtc/vehicle_stability.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -26,9 +27,15 @@ bool VehicleStabilityReport::AllHold() const {
 
 Criterion VehicleAttitudeCriterion(const std::vector<VehicleMetrics>& rollouts,
                                    const VehicleProblem& problem) {
+  using A = CriterionDetail::Attitude;
   Criterion c;
   c.id = CriterionId::kC6;
   const std::size_t P = problem.plants.size();
+  CriterionDetail& d = c.detail;
+  d.plants = P;
+  d.rollouts = rollouts.size();
+  d.T = problem.setup.sim.T;
+  d.rotors = problem.setup.rotors;
   double worst = 0.0;
   for (std::size_t i = 0; i < rollouts.size(); ++i) {
     const VehicleMetrics& m = rollouts[i];
@@ -36,10 +43,10 @@ Criterion VehicleAttitudeCriterion(const std::vector<VehicleMetrics>& rollouts,
       c.value = kInf;
       c.margin = -kInf;
       c.holds = false;
-      c.note = "the vehicle rollout of scenario " + std::to_string(i / P) +
-               (P > 1 ? " on plant " + std::to_string(i % P) : std::string()) +
-               " diverged at t = " + Num(m.diverged_at) +
-               " s, so |roll|, |pitch| < pi/2 fails (Assumption 3)";
+      d.attitude = A::kVehicleDiverged;
+      d.diverged_scenario = i / P;
+      d.diverged_plant = i % P;
+      d.diverged_at = m.diverged_at;
       return c;
     }
     worst = std::max({worst, m.roll_max_abs, m.pitch_max_abs});
@@ -47,10 +54,7 @@ Criterion VehicleAttitudeCriterion(const std::vector<VehicleMetrics>& rollouts,
   c.value = worst;
   c.margin = kHalfPi - worst;
   c.holds = c.margin > 0.0;
-  c.note = "max |roll|, |pitch| = " + Num(worst) + " rad over " + std::to_string(rollouts.size()) +
-           " vehicle rollout(s) (T = " + Num(problem.setup.sim.T) + " s, coupled, " +
-           std::string(ToString(problem.setup.rotors)) + " rotors) " +
-           (c.holds ? "< pi/2" : ">= pi/2") + " (Assumption 3)";
+  d.attitude = A::kVehicleSimulated;
   return c;
 }
 

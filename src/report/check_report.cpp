@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "dobtc/criterion_notes.hpp"
 #include "dobtc/format.hpp"
 #include "dobtc/json_io.hpp"
 
@@ -62,7 +63,7 @@ std::string CheckTable(const CheckedProblem& c) {
   for (const Criterion& k : c.report.criteria) {
     std::snprintf(buf, sizeof buf, "  %-3s %-5s %13s %13s  %s\n", std::string(k.Name()).c_str(),
                   k.holds ? "yes" : "NO", Num(k.value).c_str(),
-                  Num(k.margin).c_str(), k.note.c_str());
+                  Num(k.margin).c_str(), CriterionNote(k).c_str());
     out += buf;
   }
   out += "  observer roots (C1):";
@@ -106,7 +107,7 @@ std::string CheckMarkdown(const std::string& command_line, const std::vector<Che
     for (const CheckedProblem& c : rows) {
       const Criterion* k = c.report.Find(id);
       if (!k) continue;
-      if (note.empty()) note = k->note;
+      if (note.empty()) note = CriterionNote(*k);
       if (!k->holds) fails.emplace_back(k->margin, c.problem.name);
       else if (!tightest || k->margin < tightest->margin) {
         tightest = k;
@@ -158,8 +159,9 @@ std::string CheckMarkdown(const std::string& command_line, const std::vector<Che
     std::vector<std::string> notes;
     for (const CheckedProblem& c : rows) {
       const Criterion* k = c.report.Find(id);
-      if (k && std::find(notes.begin(), notes.end(), k->note) == notes.end())
-        notes.push_back(k->note);
+      if (!k) continue;
+      std::string n = CriterionNote(*k);
+      if (std::find(notes.begin(), notes.end(), n) == notes.end()) notes.push_back(std::move(n));
     }
     // Notes that carry per-row numbers (C3, C4, C6) differ in every row: show two of them.
     constexpr std::size_t kMaxNotes = 2;

@@ -2,10 +2,13 @@
 /// \file stability.hpp
 /// The stability criteria of SPEC 7 for one channel's gains: the paper's (C1-C6) and the
 /// sampled-data ones it leaves out (D1, D2). Each has a value, a margin (> 0 means it holds,
-/// in the criterion's own units) and a one-line note naming the paper's equation. `check`
-/// prints them; `tune` uses the same functions as its constraints.
+/// in the criterion's own units) and the numbers its one-line note prints (the note itself, naming
+/// the paper's equation, is the report layer's: criterion_notes.hpp). `check` prints them;
+/// `tune` uses the same functions as its constraints.
 
+#include <array>
 #include <complex>
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <vector>
@@ -14,17 +17,82 @@
 
 #include "dobtc/criteria.hpp"
 #include "dobtc/disturbance.hpp"
+#include "dobtc/enums.hpp"
 #include "dobtc/gains.hpp"
 #include "dobtc/simulation.hpp"
+#include "dobtc/vehicle.hpp"
 
 namespace dobtc {
+
+/// C4's quantities (eq. 12-14), in the order CriterionDetail::positivity holds them; Gamma_j is
+/// at kGamma0 + j.
+enum class PositivityItem { kDelta1, kDelta2, kK, kL, kEta, kGamma0 };
+
+/// What a criterion found besides its value and margin, as numbers and enums: everything its
+/// one-line note prints (the report layer writes the note, criterion_notes.hpp). Only the fields
+/// of the criterion's own id are set; the others keep their defaults.
+struct CriterionDetail {
+  /// C1: which verdict the Routh array and the roots gave.
+  enum class Hurwitz {
+    kHurwitz,         ///< Routh first column all > 0 and every root off the axis
+    kRouthMarginal,   ///< a zero in the Routh first column
+    kNotHurwitz,      ///< sign changes in the first column
+    kRootOnAxis,      ///< Routh regular, but a root with |Re| below root_tolerance x |root|
+  };
+  Hurwitz hurwitz = Hurwitz::kHurwitz;
+  int sign_changes = 0;        ///< C1: Routh sign changes
+  double root_tolerance = 0;   ///< C1: the |Re| / |root| below which a root is on the axis
+
+  double bound = 0;            ///< C3: (L^2 + 1)/2
+
+  std::vector<double> positivity;         ///< C4: the values, in PositivityItem order
+  std::size_t smallest = 0;               ///< C4: index of the smallest (the first if tied)
+  std::vector<std::size_t> not_positive;  ///< C4: indices of those not > 0, in order
+
+  /// C5: which F+ the observer uses and what it is.
+  enum class Fplus {
+    kComputed,          ///< none stated: the pseudo-inverse of F
+    kPseudoInverse,     ///< stated, and the pseudo-inverse (to the tolerance)
+    kLeftInverse,       ///< stated, F+ F = 1, but not the pseudo-inverse
+    kNotLeftInverse,    ///< stated, F+ F != 1
+  };
+  Fplus fplus = Fplus::kComputed;
+  std::array<double, 2> F{};               ///< C5: F = [F11, F21]
+  std::array<double, 2> stated_fplus{};    ///< C5: the F+ the observer uses (Fp1, Fp2)
+  std::array<double, 2> pseudo_inverse{};  ///< C5: F^T / (F^T F); value is F+ F
+
+  /// C6: how Assumption 3 was checked (value is the largest |attitude| [rad], or inf).
+  enum class Attitude {
+    kDecoupled,         ///< yaw or altitude channel: roll = pitch = 0, not simulated
+    kSimulated,         ///< the channel's rollouts, none diverged
+    kDiverged,          ///< a channel rollout diverged
+    kVehicleSimulated,  ///< the coupled vehicle's rollouts, none diverged
+    kVehicleDiverged,   ///< a vehicle rollout diverged
+  };
+  Attitude attitude = Attitude::kDecoupled;
+  Channel channel = Channel::kRoll;       ///< C6 (channel checks)
+  std::size_t rollouts = 0;               ///< C6: rollouts simulated
+  double T = 0;                           ///< C6: horizon [s]
+  std::size_t diverged_scenario = 0;      ///< C6: the first diverged rollout's scenario
+  std::size_t diverged_plant = 0;         ///< C6 (vehicle): its plant
+  std::size_t plants = 1;                 ///< C6 (vehicle): plants per scenario
+  Family diverged_family = Family::kConstant;  ///< C6 (channel): its scenario's family
+  double diverged_at = 0;                 ///< C6: when it diverged [s]
+  RotorMode rotors = RotorMode::kMixer;   ///< C6 (vehicle)
+
+  SwitchFunction switch_function = SwitchFunction::kSgn;  ///< D1
+  double h = 0;                ///< D1, D2: the step [s]
+  double phi = 0;              ///< D1: the boundary layer (sat, tanh)
+  Quadrature quadrature = Quadrature::kSimpson;  ///< D2
+  bool marginal = false;       ///< D2: radius 1 to rounding
+};
 
 struct Criterion {
   CriterionId id = CriterionId::kC1;
   bool holds = false;  ///< margin > 0
   double value = 0;    ///< the criterion's quantity (see each function)
   double margin = 0;   ///< > 0 iff it holds
-  std::string note;    ///< one line: what is checked and the paper's equation
+  CriterionDetail detail;  ///< what the note prints (CriterionNote, criterion_notes.hpp)
 
   std::string_view Name() const { return ToString(id); }  ///< "C1", ...
 };

@@ -12,7 +12,6 @@
 #include "dobtc/disturbance.hpp"
 #include "dobtc/gains.hpp"
 #include "dobtc/metrics.hpp"
-#include "dobtc/stability.hpp"
 
 namespace dobtc {
 
@@ -21,8 +20,6 @@ nlohmann::ordered_json DisturbanceToJson(const Disturbance& d);
 nlohmann::ordered_json GainsToOrderedJson(const Gains& g);
 /// A JSON number, or null where JSON has none (a diverged rollout's inf).
 nlohmann::ordered_json JsonNumber(double x);
-/// [{"id", "holds", "value", "margin", "note"}, ...] (SPEC 9, `check --json`).
-nlohmann::ordered_json CriteriaToJson(const std::vector<Criterion>& criteria);
 
 /// Parses {"delta1", "delta2", "K", "L", "Gamma"}; `where` names the source in messages, and
 /// keys are named `key_prefix` + key ("roll." in a vehicle gains file).

@@ -23,7 +23,8 @@ struct VehicleStabilityReport {
 };
 
 /// C6 from vehicle rollouts (value = the largest max(|roll|, |pitch|) [rad], margin pi/2 - it;
-/// -inf if a rollout diverged).
+/// -inf if a rollout diverged; detail: the rollouts, T, rotors, the first diverged scenario and
+/// plant, for the note, criterion_notes.hpp).
 Criterion VehicleAttitudeCriterion(const std::vector<VehicleMetrics>& rollouts,
                                    const VehicleProblem& problem);
 
