@@ -126,6 +126,7 @@ add_library(dobtc_report
   src/report/report.cpp
   src/report/check_report.cpp
   src/report/criterion_notes.cpp
+  src/report/vehicle_notes.cpp
   src/report/gnuplot.cpp
   src/report/kernel_section.cpp
   src/report/quadrature_section.cpp

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "dobtc/criterion_notes.hpp"
+#include "dobtc/vehicle_notes.hpp"
 #include "dobtc/vehicle_problem.hpp"
 
 namespace dobtc {
@@ -113,7 +114,8 @@ TEST(VehicleCheck, EachChannelGetsTheCriteriaOfItsDecoupledView) {
   EXPECT_FALSE(r.channel[1].Find(CriterionId::kC2)->holds);
   EXPECT_FALSE(r.AllHold());
   EXPECT_EQ(r.draws.rollouts, 1);
-  EXPECT_NE(r.altitude_note.find("climb of 25 m"), std::string::npos);
+  EXPECT_NE(AltitudeReferenceNote(p.setup.channels[3].reference).find("climb of 25 m"),
+            std::string::npos);
 }
 
 }  // namespace

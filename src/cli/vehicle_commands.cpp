@@ -12,6 +12,7 @@
 #include "commands.hpp"
 #include "dobtc/atomic_file.hpp"
 #include "dobtc/criterion_notes.hpp"
+#include "dobtc/vehicle_notes.hpp"
 #include "dobtc/errors.hpp"
 #include "dobtc/json_io.hpp"
 #include "dobtc/vehicle_json.hpp"
@@ -280,7 +281,7 @@ nlohmann::ordered_json CheckJson(const VehicleProblem& p, const VehicleGains& g,
   v["diverged"] = r.draws.diverged;
   v["rotor_sat_frac"] = {{"mean", r.draws.rotor_sat_mean}, {"worst", r.draws.rotor_sat_worst}};
   v["omega_peak"] = {{"mean", r.draws.omega_peak_mean}, {"worst", r.draws.omega_peak_worst}};
-  v["altitude_reference"] = r.altitude_note;
+  v["altitude_reference"] = AltitudeReferenceNote(p.setup.channels[3].reference);
   if (const std::string n = PlantOmegaMaxNote(p); !n.empty()) v["plant_omega_max"] = n;
   j["all_hold"] = r.AllHold();
   return j;
@@ -304,7 +305,7 @@ std::string CheckTable(const VehicleProblem& p, const VehicleGains& g,
          "% worst over " + std::to_string(r.draws.rollouts) + " rollout(s); omega_peak " +
          Num(r.draws.omega_peak_worst, "%.1f") + " rad/s (omega_max " +
          Num(p.setup.model.omega_max) + ")\n";
-  out += "    note: " + r.altitude_note + "\n";
+  out += "    note: " + AltitudeReferenceNote(p.setup.channels[3].reference) + "\n";
   if (const std::string n = PlantOmegaMaxNote(p); !n.empty()) out += "    note: " + n + "\n";
   out += failed.empty() ? "  all criteria hold\n" : "  FAILS: " + failed + "\n";
   return out;

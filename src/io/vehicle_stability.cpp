@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 
 namespace dobtc {
@@ -10,12 +9,6 @@ namespace {
 
 constexpr double kHalfPi = 1.5707963267948966192313216916398;
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-std::string Num(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", x);
-  return buf;
-}
 
 }  // namespace
 
@@ -58,24 +51,6 @@ Criterion VehicleAttitudeCriterion(const std::vector<VehicleMetrics>& rollouts,
   return c;
 }
 
-std::string AltitudeReferenceNote(const Reference& r) {
-  const std::string convention =
-      "h is positive downwards (eq. (1) as printed: x8' = g - (U_h/m) cos x1 cos x3, SPEC 10)";
-  if (r.kind == Reference::Kind::kStep) {
-    if (r.value > 0.0)
-      return "the altitude reference h = " + Num(r.value) + " m is a DESCENT of " +
-             Num(r.value) + " m: " + convention + "; a climb is a negative reference";
-    if (r.value < 0.0)
-      return "the altitude reference h = " + Num(r.value) + " m is a climb of " + Num(-r.value) +
-             " m: " + convention;
-    return "the altitude reference h = 0 holds the start height: " + convention;
-  }
-  const std::string what = r.offset > 0.0   ? "centred " + Num(r.offset) + " m BELOW the start"
-                           : r.offset < 0.0 ? "centred " + Num(-r.offset) + " m above the start"
-                                            : "centred on the start height";
-  return "the altitude reference is a sine " + what + ": " + convention;
-}
-
 VehicleStabilityReport CheckVehicle(const VehicleProblem& problem, const VehicleGains& gains,
                                     int threads) {
   VehicleStabilityReport r;
@@ -84,7 +59,6 @@ VehicleStabilityReport CheckVehicle(const VehicleProblem& problem, const Vehicle
   const std::vector<VehicleMetrics> rollouts = SimulateVehicleProblem(problem, {gains}, threads);
   r.c6 = VehicleAttitudeCriterion(rollouts, problem);
   r.draws = SummariseDraws(rollouts);
-  r.altitude_note = AltitudeReferenceNote(problem.setup.channels[3].reference);
   return r;
 }
 

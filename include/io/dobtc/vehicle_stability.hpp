@@ -3,7 +3,8 @@
 /// `check` on a vehicle problem (SPEC 7, 10): per channel the criteria that need no simulation
 /// (C1-C5, D1, D2, from each channel's gains on its decoupled view, stability.hpp's code), and
 /// C6 (Assumption 3) on the vehicle's own trajectories over every scenario x plant, plus the
-/// rotor saturation share and what the altitude reference means (h is positive downwards).
+/// rotor saturation share. (What the altitude reference means, h positive downwards, is the
+/// report layer's AltitudeReferenceNote, vehicle_notes.hpp.)
 
 #include <array>
 #include <string>
@@ -18,7 +19,6 @@ struct VehicleStabilityReport {
   std::array<StabilityReport, kVehicleChannels> channel;  ///< C1-C5, D1, D2 each
   Criterion c6;                  ///< max |roll|, |pitch| < pi/2 over every vehicle rollout
   VehicleDrawSummary draws;      ///< the rollouts C6 read (saturation share, omega peak, ...)
-  std::string altitude_note;     ///< AltitudeReferenceNote of the problem's altitude reference
   bool AllHold() const;
 };
 
@@ -27,10 +27,6 @@ struct VehicleStabilityReport {
 /// plant, for the note, criterion_notes.hpp).
 Criterion VehicleAttitudeCriterion(const std::vector<VehicleMetrics>& rollouts,
                                    const VehicleProblem& problem);
-
-/// Says plainly whether the altitude reference climbs or descends (SPEC 10: eq. (1) as printed
-/// has x8' = g - (U_h/m) cos x1 cos x3, so h is positive downwards and h = +25 m is a descent).
-std::string AltitudeReferenceNote(const Reference& r);
 
 VehicleStabilityReport CheckVehicle(const VehicleProblem& problem, const VehicleGains& gains,
                                     int threads);

@@ -1,0 +1,37 @@
+// The vehicle notes of SPEC 10 (vehicle_notes.hpp).
+
+#include "dobtc/vehicle_notes.hpp"
+
+#include <cstdio>
+
+namespace dobtc {
+namespace {
+
+/// printf's %.6g, as these notes have always printed.
+std::string Num(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", x);
+  return buf;
+}
+
+}  // namespace
+
+std::string AltitudeReferenceNote(const Reference& r) {
+  const std::string convention =
+      "h is positive downwards (eq. (1) as printed: x8' = g - (U_h/m) cos x1 cos x3, SPEC 10)";
+  if (r.kind == Reference::Kind::kStep) {
+    if (r.value > 0.0)
+      return "the altitude reference h = " + Num(r.value) + " m is a DESCENT of " +
+             Num(r.value) + " m: " + convention + "; a climb is a negative reference";
+    if (r.value < 0.0)
+      return "the altitude reference h = " + Num(r.value) + " m is a climb of " + Num(-r.value) +
+             " m: " + convention;
+    return "the altitude reference h = 0 holds the start height: " + convention;
+  }
+  const std::string what = r.offset > 0.0   ? "centred " + Num(r.offset) + " m BELOW the start"
+                           : r.offset < 0.0 ? "centred " + Num(-r.offset) + " m above the start"
+                                            : "centred on the start height";
+  return "the altitude reference is a sine " + what + ": " + convention;
+}
+
+}  // namespace dobtc
