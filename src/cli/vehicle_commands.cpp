@@ -11,6 +11,8 @@
 
 #include "commands.hpp"
 #include "dobtc/atomic_file.hpp"
+#include "dobtc/criterion_notes.hpp"
+#include "dobtc/vehicle_notes.hpp"
 #include "dobtc/errors.hpp"
 #include "dobtc/json_io.hpp"
 #include "dobtc/vehicle_json.hpp"
@@ -236,7 +238,7 @@ std::string CriteriaTable(const std::vector<Criterion>& criteria) {
   for (const Criterion& k : criteria) {
     std::snprintf(buf, sizeof buf, "    %-3s %-5s %13s %13s  %s\n", std::string(k.Name()).c_str(),
                   k.holds ? "yes" : "NO", Num(k.value).c_str(), Num(k.margin).c_str(),
-                  k.note.c_str());
+                  CriterionNote(k).c_str());
     out += buf;
   }
   return out;
@@ -279,7 +281,7 @@ nlohmann::ordered_json CheckJson(const VehicleProblem& p, const VehicleGains& g,
   v["diverged"] = r.draws.diverged;
   v["rotor_sat_frac"] = {{"mean", r.draws.rotor_sat_mean}, {"worst", r.draws.rotor_sat_worst}};
   v["omega_peak"] = {{"mean", r.draws.omega_peak_mean}, {"worst", r.draws.omega_peak_worst}};
-  v["altitude_reference"] = r.altitude_note;
+  v["altitude_reference"] = AltitudeReferenceNote(p.setup.channels[3].reference);
   if (const std::string n = PlantOmegaMaxNote(p); !n.empty()) v["plant_omega_max"] = n;
   j["all_hold"] = r.AllHold();
   return j;
@@ -303,7 +305,7 @@ std::string CheckTable(const VehicleProblem& p, const VehicleGains& g,
          "% worst over " + std::to_string(r.draws.rollouts) + " rollout(s); omega_peak " +
          Num(r.draws.omega_peak_worst, "%.1f") + " rad/s (omega_max " +
          Num(p.setup.model.omega_max) + ")\n";
-  out += "    note: " + r.altitude_note + "\n";
+  out += "    note: " + AltitudeReferenceNote(p.setup.channels[3].reference) + "\n";
   if (const std::string n = PlantOmegaMaxNote(p); !n.empty()) out += "    note: " + n + "\n";
   out += failed.empty() ? "  all criteria hold\n" : "  FAILS: " + failed + "\n";
   return out;

@@ -1,7 +1,7 @@
 #include "dobtc/vehicle_stability.hpp"
 
+#include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 
 namespace dobtc {
@@ -9,12 +9,6 @@ namespace {
 
 constexpr double kHalfPi = 1.5707963267948966192313216916398;
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-std::string Num(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", x);
-  return buf;
-}
 
 }  // namespace
 
@@ -26,9 +20,15 @@ bool VehicleStabilityReport::AllHold() const {
 
 Criterion VehicleAttitudeCriterion(const std::vector<VehicleMetrics>& rollouts,
                                    const VehicleProblem& problem) {
+  using A = CriterionDetail::Attitude;
   Criterion c;
   c.id = CriterionId::kC6;
   const std::size_t P = problem.plants.size();
+  CriterionDetail& d = c.detail;
+  d.plants = P;
+  d.rollouts = rollouts.size();
+  d.T = problem.setup.sim.T;
+  d.rotors = problem.setup.rotors;
   double worst = 0.0;
   for (std::size_t i = 0; i < rollouts.size(); ++i) {
     const VehicleMetrics& m = rollouts[i];
@@ -36,10 +36,10 @@ Criterion VehicleAttitudeCriterion(const std::vector<VehicleMetrics>& rollouts,
       c.value = kInf;
       c.margin = -kInf;
       c.holds = false;
-      c.note = "the vehicle rollout of scenario " + std::to_string(i / P) +
-               (P > 1 ? " on plant " + std::to_string(i % P) : std::string()) +
-               " diverged at t = " + Num(m.diverged_at) +
-               " s, so |roll|, |pitch| < pi/2 fails (Assumption 3)";
+      d.attitude = A::kVehicleDiverged;
+      d.diverged_scenario = i / P;
+      d.diverged_plant = i % P;
+      d.diverged_at = m.diverged_at;
       return c;
     }
     worst = std::max({worst, m.roll_max_abs, m.pitch_max_abs});
@@ -47,29 +47,8 @@ Criterion VehicleAttitudeCriterion(const std::vector<VehicleMetrics>& rollouts,
   c.value = worst;
   c.margin = kHalfPi - worst;
   c.holds = c.margin > 0.0;
-  c.note = "max |roll|, |pitch| = " + Num(worst) + " rad over " + std::to_string(rollouts.size()) +
-           " vehicle rollout(s) (T = " + Num(problem.setup.sim.T) + " s, coupled, " +
-           std::string(ToString(problem.setup.rotors)) + " rotors) " +
-           (c.holds ? "< pi/2" : ">= pi/2") + " (Assumption 3)";
+  d.attitude = A::kVehicleSimulated;
   return c;
-}
-
-std::string AltitudeReferenceNote(const Reference& r) {
-  const std::string convention =
-      "h is positive downwards (eq. (1) as printed: x8' = g - (U_h/m) cos x1 cos x3, SPEC 10)";
-  if (r.kind == Reference::Kind::kStep) {
-    if (r.value > 0.0)
-      return "the altitude reference h = " + Num(r.value) + " m is a DESCENT of " +
-             Num(r.value) + " m: " + convention + "; a climb is a negative reference";
-    if (r.value < 0.0)
-      return "the altitude reference h = " + Num(r.value) + " m is a climb of " + Num(-r.value) +
-             " m: " + convention;
-    return "the altitude reference h = 0 holds the start height: " + convention;
-  }
-  const std::string what = r.offset > 0.0   ? "centred " + Num(r.offset) + " m BELOW the start"
-                           : r.offset < 0.0 ? "centred " + Num(-r.offset) + " m above the start"
-                                            : "centred on the start height";
-  return "the altitude reference is a sine " + what + ": " + convention;
 }
 
 VehicleStabilityReport CheckVehicle(const VehicleProblem& problem, const VehicleGains& gains,
@@ -80,7 +59,6 @@ VehicleStabilityReport CheckVehicle(const VehicleProblem& problem, const Vehicle
   const std::vector<VehicleMetrics> rollouts = SimulateVehicleProblem(problem, {gains}, threads);
   r.c6 = VehicleAttitudeCriterion(rollouts, problem);
   r.draws = SummariseDraws(rollouts);
-  r.altitude_note = AltitudeReferenceNote(problem.setup.channels[3].reference);
   return r;
 }
 
