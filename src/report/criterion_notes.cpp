@@ -4,12 +4,12 @@
 
 #include <array>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 #include <numeric>
 #include <string>
 
 #include "dobtc/format.hpp"
+#include "dobtc/gains.hpp"
 #include "dobtc/json_io.hpp"
 #include "dobtc/vehicle_problem.hpp"
 
@@ -20,13 +20,6 @@ namespace {
 constexpr double kPrintedFplus[2] = {1.6, 0.8};
 
 std::string Num(double x) { return FormatNumber(x); }
-
-/// The vehicle's C6 note prints with printf's %.6g as it is (glibc: "inf", "-nan").
-std::string PrintfNum(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", x);
-  return buf;
-}
 
 std::string Pair(double a, double b) { return "[" + Num(a) + ", " + Num(b) + "]"; }
 std::string Pair(const std::array<double, 2>& v) { return Pair(v[0], v[1]); }
@@ -126,13 +119,13 @@ std::string AttitudeNote(const Criterion& c) {
     case CriterionDetail::Attitude::kVehicleDiverged:
       return "the vehicle rollout of scenario " + std::to_string(d.diverged_scenario) +
              (d.plants > 1 ? " on plant " + std::to_string(d.diverged_plant) : std::string()) +
-             " diverged at t = " + PrintfNum(d.diverged_at) +
+             " diverged at t = " + Num(d.diverged_at) +
              " s, so |roll|, |pitch| < pi/2 fails (Assumption 3)";
     case CriterionDetail::Attitude::kVehicleSimulated:
       break;
   }
-  return "max |roll|, |pitch| = " + PrintfNum(c.value) + " rad over " +
-         std::to_string(d.rollouts) + " vehicle rollout(s) (T = " + PrintfNum(d.T) +
+  return "max |roll|, |pitch| = " + Num(c.value) + " rad over " +
+         std::to_string(d.rollouts) + " vehicle rollout(s) (T = " + Num(d.T) +
          " s, coupled, " + std::string(ToString(d.rotors)) + " rotors) " +
          (c.holds ? "< pi/2" : ">= pi/2") + " (Assumption 3)";
 }
@@ -169,10 +162,11 @@ std::string ObserverRadiusNote(const CriterionDetail& d) {
 }  // namespace
 
 std::string PositivityItemName(std::size_t i) {
-  static const char* const kFixed[] = {"delta1", "delta2", "K", "L", "eta"};
+  constexpr auto kEta = static_cast<std::size_t>(PositivityItem::kEta);
   constexpr auto kGamma0 = static_cast<std::size_t>(PositivityItem::kGamma0);
-  static_assert(sizeof kFixed / sizeof kFixed[0] == kGamma0, "one name per fixed item");
-  return i < kGamma0 ? std::string(kFixed[i]) : "Gamma_" + std::to_string(i - kGamma0);
+  static_assert(kEta == kScalarGains.size(), "the gains come first, in the gain layout's order");
+  if (i < kEta) return kScalarGains[i].name;
+  return i == kEta ? std::string("eta") : "Gamma_" + std::to_string(i - kGamma0);
 }
 
 std::string CriterionNote(const Criterion& c) {

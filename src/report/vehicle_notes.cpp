@@ -2,17 +2,12 @@
 
 #include "dobtc/vehicle_notes.hpp"
 
-#include <cstdio>
+#include "dobtc/format.hpp"
 
 namespace dobtc {
 namespace {
 
-/// printf's %.6g, as these notes have always printed.
-std::string Num(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", x);
-  return buf;
-}
+std::string Num(double x) { return FormatNumber(x); }
 
 }  // namespace
 
