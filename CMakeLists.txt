@@ -247,6 +247,9 @@ add_library(dobtc_api
   src/api/problem_api.cpp
   src/api/channel_problem_api.cpp
   src/api/vehicle_problem_api.cpp
+  src/api/terminal_tables.cpp
+  src/api/trajectory_csv.cpp
+  src/api/streamed_json.cpp
 )
 target_include_directories(dobtc_api PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include/api> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
@@ -265,8 +268,6 @@ add_library(dobtc_cli_objects OBJECT
   src/cli/main.cpp
   src/cli/cluster_run.cpp
   src/cli/simulate_command.cpp
-  src/cli/tables.cpp
-  src/cli/vehicle_commands.cpp
   src/cli/check_command.cpp
   src/cli/tune_command.cpp
   src/cli/search_run.cpp

@@ -2,7 +2,12 @@
 
 #include <cstdint>
 
+#include <iostream>
+
 #include "problem_kinds.hpp"
+#include "terminal_tables.hpp"
+#include "trajectory_csv.hpp"
+#include "dobtc/atomic_file.hpp"
 #include "dobtc/errors.hpp"
 #include "dobtc/batch.hpp"
 #include "dobtc/check_report.hpp"
@@ -34,28 +39,36 @@ class ChannelProblemApi : public ProblemApi {
 
   nlohmann::ordered_json Simulate(const nlohmann::json& gains, int threads) const override {
     const Gains g = GainsOf(gains);
-    // Every rollout through the farm, as dobtc simulate (rollout_farm.hpp: the same bits).
-    const LoopSetup setup = p_.Setup();
-    const ChannelFarm farm(setup, p_.scenarios, threads);
-    const std::vector<Metrics> metrics =
-        farm.Run({g}, BatchLanes(1, p_.scenarios.size(), p_.NoiseKeys()));
-    return ChannelSimulateJson(p_, g, metrics);
+    return ChannelSimulateJson(p_, g, Rollouts(g, threads));
+  }
+
+  RunOutcome SimulateToFiles(const SimulateFiles& f, int threads) const override {
+    const TrajectoryRequest& w = f.which;
+    CheckIndex(w.plant, 1, "--plant", "only vehicle problems have plant draws");
+    const Gains g = f.gains.empty() ? p_.baseline : LoadGainsFile(f.gains);
+    CheckIndex(w.scenario, p_.scenarios.size(), "--scenario");
+    const std::vector<std::uint64_t> keys = p_.NoiseKeys();
+    CheckIndex(w.noise, keys.size(), "--noise",
+               p_.sensors.Active() ? "" : "only problems with [sensors] have noise draws");
+    CheckSimulateOutputs(f.json, f.trajectory, p_.sim.Steps(), w.stride);
+    const std::vector<Metrics> metrics = Rollouts(g, threads);
+    if (!f.trajectory.empty())
+      WriteOutput(f.trajectory, ChannelTrajectoryCsv(RecordPoints(g, w), p_.sensors.Active()));
+    if (!f.json.empty()) WriteOutput(f.json, ChannelSimulateJson(p_, g, metrics).dump(2) + "\n");
+    RunOutcome out;
+    if (f.json != "-") out.text = MetricsTable(p_, metrics);
+    for (const Metrics& m : metrics) out.ok = out.ok && !m.diverged;
+    return out;
   }
 
   Trajectory Record(const nlohmann::json& gains, const TrajectoryRequest& w) const override {
     const Gains g = GainsOf(gains);
     CheckIndex(w.scenario, p_.scenarios.size(), "scenario");
     CheckIndex(w.plant, 1, "plant", "only vehicle problems have plant draws");
-    const std::vector<std::uint64_t> keys = p_.NoiseKeys();
-    CheckIndex(w.noise, keys.size(), "noise",
+    CheckIndex(w.noise, p_.NoiseKeys().size(), "noise",
                p_.sensors.Active() ? "" : "only problems with [sensors] have noise draws");
     if (w.stride < 1) throw InputError("stride", 0, "", "must be >= 1");
-    std::vector<TrajectoryPoint> traj;
-    RolloutOptions opt;
-    opt.trajectory = &traj;
-    opt.trajectory_stride = w.stride;
-    opt.noise_key = keys[static_cast<std::size_t>(w.noise)];
-    SimulateRollout(p_.Setup(), g, p_.scenarios[static_cast<std::size_t>(w.scenario)], opt);
+    const std::vector<TrajectoryPoint> traj = RecordPoints(g, w);
     // simulate --trajectory's columns (t,r,xa,xb,U,d,dhat,zeta; with sensors ya, yb).
     Trajectory out;
     out.rows = traj.size();
@@ -80,15 +93,42 @@ class ChannelProblemApi : public ProblemApi {
     return out;
   }
 
-  nlohmann::ordered_json Check(const nlohmann::json& gains, int threads) const override {
-    CheckedProblem c{p_, GainsOf(gains), {}};
-    c.report = CheckStability(p_.Setup(), p_.scenarios, c.gains, threads, p_.NoiseKeys());
-    return CheckJson(c);
+  CheckOutcome CheckReport(const nlohmann::json& gains, int threads) const override {
+    auto c = std::make_shared<CheckedProblem>(CheckedProblem{p_, GainsOf(gains), {}});
+    c->report = CheckStability(p_.Setup(), p_.scenarios, c->gains, threads, p_.NoiseKeys());
+    CheckOutcome out;
+    out.text = CheckTable(*c);
+    out.ok = c->report.AllHold();
+    out.json = CheckJson(*c);
+    out.channel = std::move(c);
+    return out;
+  }
+
+  nlohmann::json ReadGainsFile(const std::string& path) const override {
+    nlohmann::json j = LoadJsonFile(path, "gains file");
+    GainsFromJson(j, path);  // checked here, so that errors name the file
+    return j;
   }
 
  private:
   Gains GainsOf(const nlohmann::json& j) const {
     return j.is_null() ? p_.baseline : GainsFromJson(j, "gains");
+  }
+  /// Every rollout (scenario s, noise draw r at s R + r) through the farm, as dobtc simulate
+  /// (rollout_farm.hpp: the same bits on any number of ranks and threads).
+  std::vector<Metrics> Rollouts(const Gains& g, int threads) const {
+    const ChannelFarm farm(p_.Setup(), p_.scenarios, threads);
+    return farm.Run({g}, BatchLanes(1, p_.scenarios.size(), p_.NoiseKeys()));
+  }
+  /// The rollout `w` names, every w.stride-th sample recorded (indices checked by the caller).
+  std::vector<TrajectoryPoint> RecordPoints(const Gains& g, const TrajectoryRequest& w) const {
+    std::vector<TrajectoryPoint> traj;
+    RolloutOptions opt;
+    opt.trajectory = &traj;
+    opt.trajectory_stride = w.stride;
+    opt.noise_key = p_.NoiseKeys()[static_cast<std::size_t>(w.noise)];
+    SimulateRollout(p_.Setup(), g, p_.scenarios[static_cast<std::size_t>(w.scenario)], opt);
+    return traj;
   }
   Problem p_;
 };

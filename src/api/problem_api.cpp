@@ -7,6 +7,7 @@
 #include <variant>
 
 #include "problem_kinds.hpp"
+#include "dobtc/atomic_file.hpp"
 #include "dobtc/errors.hpp"
 #include "dobtc/evaluation_journal.hpp"
 #include "dobtc/front_kind.hpp"
@@ -47,6 +48,27 @@ void CheckIndex(long index, std::size_t count, const std::string& key, const std
   throw InputError(key, 0, "", count == 1 && !none.empty()
                                    ? none
                                    : "must be in 0.." + std::to_string(count - 1));
+}
+
+void CheckSimulateOutputs(const std::string& json, const std::string& trajectory, long steps,
+                          long stride) {
+  // --trajectory rows above this are taken for a mistake: 2e6 rows are ~130 MB in memory and
+  // ~300 MB of CSV (20 times the default problem's 1e5 samples).
+  constexpr long kMaxTrajectoryRows = 2'000'000;
+  if (!json.empty()) CheckOutputPath(json, "--json");
+  if (!trajectory.empty()) {
+    CheckOutputPath(trajectory, "--trajectory");
+    const long rows = steps / stride + 1;
+    if (rows > kMaxTrajectoryRows)
+      throw InputError("--stride", 0, "",
+                       "the trajectory would have " + std::to_string(rows) + " rows (N = " +
+                           std::to_string(steps) + " samples, stride " + std::to_string(stride) +
+                           "), more than the " + std::to_string(kMaxTrajectoryRows) +
+                           " allowed: use --stride " +
+                           std::to_string(steps / kMaxTrajectoryRows + 1) + " or more");
+  }
+  if (json == "-" && trajectory == "-")
+    throw InputError("--json/--trajectory", 0, "", "only one of them can be - (stdout)");
 }
 
 }  // namespace api_internal

@@ -17,4 +17,10 @@ std::unique_ptr<ProblemApi> MakeVehicleProblemApi(std::string path, std::string 
 /// count is 1 and `none` is given: the problem has no such draws).
 void CheckIndex(long index, std::size_t count, const std::string& key, const std::string& none = "");
 
+/// Checks simulate's outputs before any work (atomic_file.hpp CheckOutputPath) and the
+/// trajectory's size (steps / stride + 1 rows) before it is allocated; InputError naming the
+/// flag (--json, --trajectory, --stride).
+void CheckSimulateOutputs(const std::string& json, const std::string& trajectory, long steps,
+                          long stride);
+
 }  // namespace dobtc::api_internal

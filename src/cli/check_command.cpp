@@ -16,15 +16,11 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
-#include "vehicle_commands.hpp"
 #include "dobtc/atomic_file.hpp"
-#include "dobtc/errors.hpp"
 #include "dobtc/check_report.hpp"
-#include "dobtc/json_io.hpp"
-#include "dobtc/problem.hpp"
+#include "dobtc/errors.hpp"
+#include "dobtc/problem_api.hpp"
 #include "dobtc/rollout_farm.hpp"
-#include "dobtc/stability.hpp"
-#include "dobtc/vehicle_problem.hpp"
 
 namespace dobtc::cli {
 namespace {
@@ -86,60 +82,57 @@ int RunCheck(const CheckArgs& a) {
     throw InputError("--json/--markdown", 0, "", "only one of them can be - (stdout)");
   // All inputs first: exit 2 before any output. Vehicle problems (a [vehicle] table) are
   // checked on their own (per channel C1-C5, D1, D2; C6 on the vehicle).
-  std::vector<AnyProblem> loaded;
+  std::vector<std::unique_ptr<ProblemApi>> problems;
   std::size_t vehicles = 0;
   for (const std::string& path : a.problems) {
-    std::string text;
-    loaded.push_back(LoadAnyProblem(path, &text));
-    CheckSameFileOnEveryRank(path, text);  // an MPI run's ranks (rollout_farm.hpp)
-    vehicles += std::holds_alternative<VehicleProblem>(loaded.back()) ? 1 : 0;
+    problems.push_back(OpenProblem(path));
+    CheckSameFileOnEveryRank(path, problems.back()->Text());  // an MPI run's ranks
+    vehicles += problems.back()->Kind() == "vehicle" ? 1 : 0;
   }
-  if (vehicles > 0) {
-    if (vehicles != loaded.size())
-      throw InputError("check", 0, "", "give vehicle problems and channel problems to separate "
-                                       "check commands (their gains files differ)");
-    if (!a.markdown.empty())
-      throw InputError("--markdown", 0, "", "is for channel problems; use --json for vehicles");
-    std::vector<VehicleProblem> problems;
-    for (AnyProblem& p : loaded) problems.push_back(std::get<VehicleProblem>(std::move(p)));
-    return RunVehicleCheck(problems, VehicleCheckArgs{a.gains, a.json, a.threads});
-  }
-  const bool gains_given = !a.gains.empty();
-  const Gains override_gains = gains_given ? LoadGainsFile(a.gains) : Gains{};
-  std::vector<CheckedProblem> rows;
-  for (AnyProblem& any : loaded) {
-    CheckedProblem c{std::get<Problem>(std::move(any)), Gains{}, {}};
-    c.gains = gains_given ? override_gains : c.problem.baseline;
-    rows.push_back(std::move(c));
+  if (vehicles > 0 && vehicles != problems.size())
+    throw InputError("check", 0, "", "give vehicle problems and channel problems to separate "
+                                     "check commands (their gains files differ)");
+  if (vehicles > 0 && !a.markdown.empty())
+    throw InputError("--markdown", 0, "", "is for channel problems; use --json for vehicles");
+  // One --gains file for every problem, read in their kind's form (a vehicle file's notes
+  // once per problem: the channels it leaves out keep each problem's own gains).
+  std::vector<nlohmann::json> gains(problems.size());
+  if (!a.gains.empty()) {
+    for (std::size_t i = 0; i < problems.size(); ++i)
+      gains[i] = vehicles > 0 || i == 0 ? problems[i]->ReadGainsFile(a.gains) : gains[0];
   }
   if (!a.json.empty()) CheckOutputPath(a.json, "--json");  // before the work, not after
   if (!a.markdown.empty()) CheckOutputPath(a.markdown, "--markdown");
+  std::vector<CheckOutcome> outcomes;
   bool all_hold = true;
-  for (CheckedProblem& c : rows) {
-    c.report = CheckStability(c.problem.Setup(), c.problem.scenarios, c.gains, a.threads,
-                              c.problem.NoiseKeys());
-    all_hold = all_hold && c.report.AllHold();
+  for (std::size_t i = 0; i < problems.size(); ++i) {
+    outcomes.push_back(problems[i]->CheckReport(gains[i], a.threads));
+    all_hold = all_hold && outcomes.back().ok;
   }
 
   if (!a.json.empty()) {
     nlohmann::ordered_json j;
-    if (rows.size() == 1) {
-      j = CheckJson(rows[0]);
+    if (outcomes.size() == 1) {
+      j = outcomes[0].json;
     } else {
       j = nlohmann::ordered_json::array();
-      for (const CheckedProblem& c : rows) j.push_back(CheckJson(c));
+      for (const CheckOutcome& c : outcomes) j.push_back(c.json);
     }
     WriteOutput(a.json, j.dump(2) + "\n");
   }
-  if (!a.markdown.empty()) WriteOutput(a.markdown, CheckMarkdown(CommandLine(a), rows));
+  if (!a.markdown.empty()) {
+    std::vector<CheckedProblem> rows;
+    for (const CheckOutcome& c : outcomes) rows.push_back(*c.channel);
+    WriteOutput(a.markdown, CheckMarkdown(CommandLine(a), rows));
+  }
   if (a.json != "-" && a.markdown != "-") {
     std::size_t ok = 0;
-    for (std::size_t i = 0; i < rows.size(); ++i) {
-      std::cout << (i ? "\n" : "") << CheckTable(rows[i]);
-      ok += rows[i].report.AllHold() ? 1 : 0;
+    for (std::size_t i = 0; i < outcomes.size(); ++i) {
+      std::cout << (i ? "\n" : "") << outcomes[i].text;
+      ok += outcomes[i].ok ? 1 : 0;
     }
-    if (rows.size() > 1)
-      std::cout << "\n" << ok << " of " << rows.size() << " problems satisfy every criterion\n";
+    if (vehicles == 0 && outcomes.size() > 1)
+      std::cout << "\n" << ok << " of " << outcomes.size() << " problems satisfy every criterion\n";
   }
   return all_hold ? 0 : 1;
 }

@@ -30,13 +30,4 @@ std::string NonEmptyPath(const std::string& path);
 /// The exit-status table, the epilog of every command's --help (README has the same table).
 extern const char* const kExitStatusHelp;
 
-/// Checks simulate's outputs before any work (atomic_file.hpp CheckOutputPath) and the
-/// trajectory's size (N / stride + 1 rows) before it is allocated; InputError naming the flag.
-void CheckSimulateOutputs(const std::string& json, const std::string& trajectory, long steps,
-                          long stride);
-
-/// Writes `text` to `path` (atomic_file.hpp: atomically for regular files, through for links,
-/// FIFOs and devices), or to stdout if path is "-".
-void WriteOutput(const std::string& path, const std::string& text);
-
 }  // namespace dobtc::cli

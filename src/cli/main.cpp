@@ -37,16 +37,6 @@ std::string NonEmptyPath(const std::string& path) {
   return path.empty() ? "empty path (give a file name)" : "";
 }
 
-void WriteOutput(const std::string& path, const std::string& text) {
-  if (path == "-") {
-    std::cout << text;
-    std::cout.flush();
-    if (!std::cout) throw InputError("-", 0, "", "cannot write to stdout");
-  } else {
-    WriteFileAtomically(path, text);
-  }
-}
-
 namespace {
 
 // OpenMP's idle team threads spin before they sleep (libgomp: GOMP_SPINCOUNT iterations, by

@@ -182,6 +182,16 @@ void WriteFileAtomically(const std::string& path, const std::string& content) {
   }
 }
 
+void WriteOutput(const std::string& path, const std::string& text) {
+  if (path == "-") {
+    std::cout << text;
+    std::cout.flush();
+    if (!std::cout) throw InputError("-", 0, "", "cannot write to stdout");
+  } else {
+    WriteFileAtomically(path, text);
+  }
+}
+
 OutputFile::OutputFile(const std::string& path) : path_(path) {
   if (path.empty()) Fail(path, "no output file given");
   if (path == "-") {

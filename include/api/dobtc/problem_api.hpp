@@ -3,7 +3,8 @@
 // vehicle problem (SPEC 10) behind the same operations: the baseline gains and scenarios in
 // their JSON forms, simulate (metrics; a recorded trajectory as columns), check, tune and
 // pareto, each returning what the CLI writes (simulate --json, check --json, summary.json,
-// front.json). The Python module (python/dobtc_module.cpp) is written on it alone.
+// front.json). The Python module (python/dobtc_module.cpp) and the CLI's simulate and check
+// (SimulateToFiles, CheckReport: the files and the terminal text) are written on it.
 //
 // Gains are given in their JSON form (the --gains file's: one channel's {delta1, delta2, K, L,
 // Gamma}, or a vehicle's {"roll": {...}, ...}; channels a vehicle form leaves out keep the
@@ -21,6 +22,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "dobtc/check_report.hpp"
 #include "dobtc/pareto.hpp"
 #include "dobtc/tuner.hpp"
 #include "dobtc/vehicle_problem.hpp"
@@ -81,6 +83,27 @@ struct ProblemParetoOptions {
   std::function<void(const ParetoProgress&)> progress;
 };
 
+/// What `dobtc simulate` writes besides its terminal text: its flags --gains, --json and
+/// --trajectory with --scenario, --plant, --noise, --stride. Errors name those flags.
+struct SimulateFiles {
+  std::string gains;       ///< a gains file in the problem kind's form; "": the problem's gains
+  std::string json;        ///< simulate --json: "" none, "-" stdout, else a file (atomically)
+  std::string trajectory;  ///< the rollout `which` as CSV: "" none, "-" stdout, else a file
+  TrajectoryRequest which;
+};
+
+/// What simulate or check leaves for the terminal.
+struct RunOutcome {
+  std::string text;  ///< the tables; "" when simulate's JSON went to stdout
+  bool ok = true;    ///< simulate: no rollout diverged; check: every criterion holds
+};
+/// check on one problem: the terminal table, check --json's tree, and a channel problem's
+/// report for check --markdown's row (CheckMarkdown; null for a vehicle problem).
+struct CheckOutcome : RunOutcome {
+  nlohmann::ordered_json json;
+  std::shared_ptr<const CheckedProblem> channel;
+};
+
 class ProblemApi {
  public:
   virtual ~ProblemApi() = default;
@@ -97,8 +120,24 @@ class ProblemApi {
   virtual nlohmann::ordered_json Simulate(const nlohmann::json& gains, int threads) const = 0;
   /// One rollout recorded (simulate --trajectory's columns, as numbers).
   virtual Trajectory Record(const nlohmann::json& gains, const TrajectoryRequest& which) const = 0;
-  /// check --json of `gains` (null: the baseline).
-  virtual nlohmann::ordered_json Check(const nlohmann::json& gains, int threads) const = 0;
+  /// check --json of `gains` (null: the baseline): CheckReport's tree.
+  nlohmann::ordered_json Check(const nlohmann::json& gains, int threads) const {
+    return CheckReport(gains, threads).json;
+  }
+  /// dobtc check on this problem: the criteria of `gains` (null: the baseline) as the terminal
+  /// table, the JSON tree and (a channel problem) the markdown row's report.
+  virtual CheckOutcome CheckReport(const nlohmann::json& gains, int threads) const = 0;
+  /// dobtc simulate: every rollout (spread over the ranks of an MPI run: rollout_farm.hpp),
+  /// `files` written (their paths and the trajectory's size checked before any work), and the
+  /// metrics table. A vehicle Monte Carlo's JSON is streamed rollout by rollout: its memory is a
+  /// chunk of rollouts (vehicle_runs.hpp kRolloutChunk), not all of them.
+  virtual RunOutcome SimulateToFiles(const SimulateFiles& files, int threads) const = 0;
+  /// A --gains file read in this kind's form (InputError naming the file), as the JSON value
+  /// the operations take. A vehicle file that leaves channels out, or gives an observer another
+  /// order, is not refused: a note on stderr says what then runs.
+  virtual nlohmann::json ReadGainsFile(const std::string& path) const = 0;
+  /// The problem file's text (what an MPI run's ranks compare: rollout_farm.hpp).
+  const std::string& Text() const { return text_; }
   /// tune: summary.json's tree (and, with options.out, the CLI's files written there: gains.json
   /// if feasible, summary.json, history.csv, journal.txt). Stopped early, it returns the best
   /// point so far with "interrupted": true and "signal": options.stop.reason().

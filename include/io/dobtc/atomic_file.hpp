@@ -20,6 +20,10 @@ namespace dobtc {
 /// the user's input, so a bad one is exit status 2 like any other bad input.
 void WriteFileAtomically(const std::string& path, const std::string& content);
 
+/// Writes `text` to `path` as WriteFileAtomically does, or to stdout (flushed) if path is "-";
+/// InputError "-: cannot write to stdout" if stdout is closed.
+void WriteOutput(const std::string& path, const std::string& text);
+
 /// An output written piece by piece under the same rules (for outputs too large to hold as
 /// one string: a Monte Carlo simulate's JSON): a regular or new file is written to
 /// `<path>.tmp.<pid>` and renamed over the target by Close(); a link, FIFO or device, or
