@@ -5,17 +5,26 @@
 //   p.simulate(gains=None, trajectory=False, scenario=0, plant=0, noise=0, stride=1, threads=2)
 //   p.check(gains=None, threads=2)
 //   p.tune(budget=3000, seed=1, threads=2, algorithm="pipeline", time_limit=0, holdout=None,
-//          out=None, gains_from=None)
+//          out=None, gains_from=[])
 //   p.pareto(metric="tv_per_s", points=8, budget=3000, seed=1, threads=2, holdout=None,
 //            out=None)
 //
 // Results are the CLI's JSON as Python objects (dicts keep the CLI's key order; JSON's null,
 // which the CLI writes for a non-finite number, is None). Bad input raises ValueError with the
-// CLI's one-line message (file:line: key: what). The work runs on a worker thread with the GIL
-// released; the calling thread wakes every kPollSeconds to run Python's signal handlers
-// (PyErr_CheckSignals): Ctrl-C during tune or pareto sets the search's stop flag and the call
-// returns the best point so far ("interrupted": true, "signal": "SIGINT (Ctrl-C)"), as the CLI
-// does; during simulate or check, KeyboardInterrupt is raised once the rollouts end.
+// CLI's one-line message (file:line: key: what). Every argument is converted and checked here,
+// whether or not the call uses it, so a wrong type is that one line too, naming the keyword and
+// what was given ("budget: must be an integer in 1..1000000000, got 1e+308 (float)"), never
+// pybind11's TypeError listing the signature: integers are Python ints or anything with
+// __index__ (numpy integers), not bools and not floats (3000.0 neither); numbers of seconds are
+// ints or floats; paths are str or os.PathLike; flags are True or False. The ranges the
+// problem decides (a scenario's index, pareto's least budget for its points, holdout with no
+// draws) are the library's to check, with its messages.
+//
+// The work runs on a worker thread with the GIL released; the calling thread wakes every
+// kPollSeconds to run Python's signal handlers (PyErr_CheckSignals): Ctrl-C during tune or
+// pareto sets the search's stop flag and the call returns the best point so far
+// ("interrupted": true, "signal": "SIGINT (Ctrl-C)"), as the CLI does; during simulate or
+// check, KeyboardInterrupt is raised once the rollouts end.
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -23,7 +32,9 @@
 
 #include <atomic>
 #include <chrono>
+#include <climits>
 #include <cmath>
+#include <cstdint>
 #include <exception>
 #include <functional>
 #include <future>
@@ -32,12 +43,17 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <type_traits>
 #include <utility>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "dobtc/errors.hpp"
+#include "dobtc/holdout.hpp"
+#include "dobtc/pareto.hpp"
 #include "dobtc/problem_api.hpp"
+#include "dobtc/tuner.hpp"
 
 namespace py = pybind11;
 
@@ -47,6 +63,8 @@ namespace {
 /// How often the waiting thread takes the GIL to run Python's signal handlers [s]: short
 /// enough for Ctrl-C to feel immediate, long enough to cost nothing.
 constexpr double kPollSeconds = 0.05;
+/// tune's and pareto's largest budget (the api layer's: a billion evaluations).
+constexpr long kMaxBudget = 1'000'000'000;
 
 py::object ToPython(const nlohmann::ordered_json& j) {
   switch (j.type()) {
@@ -80,32 +98,243 @@ py::object ToPython(const nlohmann::ordered_json& j) {
   }
 }
 
-/// A gains argument (the --gains JSON form as dicts, lists and numbers) as JSON; None: null.
+
+// ---- Arguments: each converted and checked, a bad one an InputError naming its keyword ------
+
+/// A given argument for an error message: its repr (about 60 characters at most) and type.
+std::string Describe(const py::handle& o) {
+  std::string r;
+  try {
+    r = py::repr(o).cast<std::string>();
+  } catch (const std::exception&) {  // a __repr__ that raises, an int too long to print
+    r = "?";
+  }
+  constexpr std::size_t kMaxRepr = 60;
+  if (r.size() > kMaxRepr) {
+    std::size_t n = kMaxRepr - 3;
+    while (n > 0 && (static_cast<unsigned char>(r[n]) & 0xC0) == 0x80) --n;  // whole UTF-8
+    r = r.substr(0, n) + "...";
+  }
+  return r + " (" + Py_TYPE(o.ptr())->tp_name + ")";
+}
+
+[[noreturn]] void BadArgument(const std::string& key, const std::string& what,
+                              const py::handle& got) {
+  throw InputError(key, 0, "", what + ", got " + Describe(got));
+}
+
+bool IsBool(const py::handle& o) {
+  if (PyBool_Check(o.ptr())) return true;
+  const std::string type = Py_TYPE(o.ptr())->tp_name;
+  return type == "numpy.bool_" || type == "numpy.bool";
+}
+
+/// An integer in lo..hi: a Python int or anything with __index__ (numpy's integers); not a
+/// bool (an int to Python, a flag to the reader) and not a float, integral or not.
+template <typename Int>
+Int Integer(const py::handle& o, const std::string& key, Int lo, Int hi,
+            const std::string& what) {
+  static_assert(std::is_integral_v<Int> && sizeof(Int) <= sizeof(long long));
+  if (IsBool(o)) BadArgument(key, what, o);
+  PyObject* index = PyNumber_Index(o.ptr());
+  if (index == nullptr) {
+    PyErr_Clear();
+    BadArgument(key, what, o);
+  }
+  const py::object i = py::reinterpret_steal<py::object>(index);
+  if constexpr (std::is_signed_v<Int>) {
+    int overflow = 0;
+    const long long v = PyLong_AsLongLongAndOverflow(i.ptr(), &overflow);
+    if (overflow == 0 && v >= lo && v <= hi) return static_cast<Int>(v);
+  } else {
+    const unsigned long long v = PyLong_AsUnsignedLongLong(i.ptr());  // < 0: OverflowError
+    if (PyErr_Occurred() != nullptr) {
+      PyErr_Clear();
+    } else if (v >= lo && v <= hi) {
+      return static_cast<Int>(v);
+    }
+  }
+  BadArgument(key, what, o);
+}
+
+/// A number of seconds: an int or a float (numpy's too), finite and >= 0 (the CLI's words).
+double Seconds(const py::handle& o, const std::string& key) {
+  const std::string what = "must be a finite number of seconds >= 0";
+  const PyNumberMethods* nb = Py_TYPE(o.ptr())->tp_as_number;
+  if (IsBool(o) || nb == nullptr || (nb->nb_float == nullptr && nb->nb_index == nullptr))
+    BadArgument(key, what, o);
+  const double x = PyFloat_AsDouble(o.ptr());
+  if (x == -1.0 && PyErr_Occurred() != nullptr) {
+    PyErr_Clear();
+    BadArgument(key, what, o);
+  }
+  if (!std::isfinite(x) || x < 0) BadArgument(key, what, o);
+  return x;
+}
+
+/// A str as UTF-8 (the bytes pybind11's std::string would give), or nothing if `o` is none.
+std::optional<std::string> Utf8(const py::handle& o) {
+  if (!PyUnicode_Check(o.ptr())) return std::nullopt;
+  Py_ssize_t size = 0;
+  const char* s = PyUnicode_AsUTF8AndSize(o.ptr(), &size);
+  if (s == nullptr) {  // lone surrogates
+    PyErr_Clear();
+    return std::nullopt;
+  }
+  return std::string(s, static_cast<std::size_t>(size));
+}
+
+std::string Text(const py::handle& o, const std::string& key, const std::string& what) {
+  std::optional<std::string> s = Utf8(o);
+  if (!s) BadArgument(key, what, o);
+  return std::move(*s);
+}
+
+/// A path: a str or os.PathLike (pathlib.Path) giving a str; not bytes.
+std::optional<std::string> PathOf(const py::handle& o) {
+  PyObject* p = PyOS_FSPath(o.ptr());
+  if (p == nullptr) {
+    PyErr_Clear();
+    return std::nullopt;
+  }
+  return Utf8(py::reinterpret_steal<py::object>(p));
+}
+
+std::string PathArg(const py::handle& o, const std::string& key, const std::string& what) {
+  std::optional<std::string> s = PathOf(o);
+  if (!s) BadArgument(key, what, o);
+  return std::move(*s);
+}
+
+/// An out= argument: None (no files, "") or a directory, not empty.
+std::string OutDir(const py::handle& o, const std::string& key) {
+  if (o.is_none()) return "";
+  const std::string dir = PathArg(o, key, "must be None or a directory (str or os.PathLike)");
+  if (dir.empty()) BadArgument(key, "must not be empty", o);
+  return dir;
+}
+
+/// gains_from=: a list or tuple of paths, none empty (None: none).
+std::vector<std::string> PathList(const py::handle& o, const std::string& key) {
+  std::vector<std::string> out;
+  if (o.is_none()) return out;
+  const std::string what = "must be a list of paths (str or os.PathLike, not empty)";
+  if (!PyList_Check(o.ptr()) && !PyTuple_Check(o.ptr())) BadArgument(key, what, o);
+  for (const py::handle e : py::reinterpret_borrow<py::sequence>(o)) {
+    std::optional<std::string> path = PathOf(e);
+    if (!path || path->empty()) BadArgument(key, what, o);
+    out.push_back(std::move(*path));
+  }
+  return out;
+}
+
+bool Flag(const py::handle& o, const std::string& key) {
+  if (!IsBool(o)) BadArgument(key, "must be True or False", o);
+  return PyObject_IsTrue(o.ptr()) == 1;
+}
+
+/// holdout=: None (the CLI's default, -1) or a number of draws.
+int Holdout(const py::handle& o) {
+  if (o.is_none()) return -1;
+  return Integer<int>(o, "holdout", 0, kMaxHoldoutDraws,
+                      "must be None or an integer in 0.." + std::to_string(kMaxHoldoutDraws));
+}
+
+int Threads(const py::handle& o) {
+  return Integer<int>(o, "threads", 1, 256, "must be an integer in 1..256");
+}
+
+/// An index the problem bounds (scenario, plant, noise): its range is the library's to check.
+long Index(const py::handle& o, const std::string& key) {
+  return Integer<long>(o, key, 0, LONG_MAX, "must be an integer >= 0");
+}
+
+/// A gains value (the --gains JSON form as dicts, lists and numbers) as JSON; `where` names it
+/// ("gains", "gains.roll.K").
 nlohmann::json FromPython(const py::handle& o, const std::string& where) {
+  const std::string what = "must be a number, list or dict (the --gains JSON form)";
   if (o.is_none()) return nullptr;
-  if (py::isinstance<py::bool_>(o)) return o.cast<bool>();
-  if (py::isinstance<py::int_>(o)) return o.cast<long long>();
-  if (py::isinstance<py::float_>(o)) return o.cast<double>();
-  if (py::isinstance<py::str>(o)) return o.cast<std::string>();
-  if (py::isinstance<py::dict>(o)) {
+  if (PyBool_Check(o.ptr())) return o.ptr() == Py_True;
+  if (PyLong_Check(o.ptr())) {
+    int overflow = 0;
+    const long long v = PyLong_AsLongLongAndOverflow(o.ptr(), &overflow);
+    if (overflow == 0) return v;
+    const double x = PyLong_AsDouble(o.ptr());  // as the --gains JSON parser reads it
+    if (x == -1.0 && PyErr_Occurred() != nullptr) {
+      PyErr_Clear();
+      BadArgument(where, what, o);
+    }
+    return x;
+  }
+  if (std::optional<std::string> s = Utf8(o)) return std::move(*s);
+  if (PyDict_Check(o.ptr())) {
     nlohmann::json out = nlohmann::json::object();
-    for (const auto& kv : o.cast<py::dict>()) {
-      if (!py::isinstance<py::str>(kv.first))
-        throw InputError(where, 0, "", "keys must be strings");
-      const std::string key = kv.first.cast<std::string>();
-      out[key] = FromPython(kv.second, where + "." + key);
+    for (const auto& kv : py::reinterpret_borrow<py::dict>(o)) {
+      std::optional<std::string> key = Utf8(kv.first);
+      if (!key) BadArgument(where, "keys must be strings", kv.first);
+      out[*key] = FromPython(kv.second, where + "." + *key);
     }
     return out;
   }
-  if (py::isinstance<py::sequence>(o)) {  // lists, tuples, numpy arrays
+  if (PyUnicode_Check(o.ptr()) || PyBytes_Check(o.ptr()) || PyByteArray_Check(o.ptr()))
+    BadArgument(where, what, o);
+  if (PySequence_Check(o.ptr())) {  // lists, tuples, numpy arrays
     nlohmann::json out = nlohmann::json::array();
-    for (const auto& e : o.cast<py::sequence>()) out.push_back(FromPython(e, where));
+    for (const py::handle e : py::reinterpret_borrow<py::sequence>(o))
+      out.push_back(FromPython(e, where));
     return out;
   }
   // numpy scalars and other numbers
-  if (py::hasattr(o, "__float__")) return o.cast<double>();
-  throw InputError(where, 0, "", "must be a dict of gains (the --gains JSON form)");
+  const PyNumberMethods* nb = Py_TYPE(o.ptr())->tp_as_number;
+  if (nb != nullptr && nb->nb_float != nullptr) {
+    const double x = PyFloat_AsDouble(o.ptr());
+    if (x == -1.0 && PyErr_Occurred() != nullptr) {
+      PyErr_Clear();
+      BadArgument(where, what, o);
+    }
+    return x;
+  }
+  BadArgument(where, what, o);
 }
+
+/// A gains= argument: None (the problem's own) or a dict.
+nlohmann::json Gains(const py::handle& o) {
+  if (!o.is_none() && !PyDict_Check(o.ptr()))
+    BadArgument("gains", "must be None or a dict of gains (the --gains JSON form)", o);
+  return FromPython(o, "gains");
+}
+
+/// The arguments tune and pareto share, converted and checked (each naming its keyword).
+struct SearchArgs {
+  SearchArgs(const py::handle& budget_arg, const py::handle& seed_arg,
+             const py::handle& threads_arg, const py::handle& holdout_arg,
+             const py::handle& out_arg)
+      : budget(Integer<long>(budget_arg, "budget", 1, kMaxBudget,
+                             "must be an integer in 1.." + std::to_string(kMaxBudget))),
+        seed(Integer<std::uint64_t>(seed_arg, "seed", 0, UINT64_MAX,
+                                    "must be an integer in 0..2^64-1")),
+        threads(Threads(threads_arg)),
+        holdout(Holdout(holdout_arg)),
+        out(OutDir(out_arg, "out")) {}
+
+  /// Into ProblemTuneOptions or ProblemParetoOptions.
+  template <typename Options>
+  void Into(Options& o) const {
+    o.budget = budget;
+    o.seed = seed;
+    o.threads = threads;
+    o.holdout = holdout;
+    o.out = out;
+  }
+
+  long budget;
+  std::uint64_t seed;
+  int threads;
+  int holdout;
+  std::string out;
+};
+
+// ---- Running the work ------------------------------------------------------------------------
 
 /// Runs `work` on a worker thread with the GIL released; every kPollSeconds the calling thread
 /// runs Python's signal handlers. A handler's exception (KeyboardInterrupt) sets `stop` (when
@@ -147,6 +376,17 @@ struct Interrupt {
   }
 };
 
+/// tune or pareto: the shared arguments into `o`, the stop flag, `run(o)` on the worker
+/// thread; the result as Python objects.
+template <typename Options, typename Run>
+py::object RunSearch(Options& o, const SearchArgs& a, const Run& run) {
+  a.Into(o);
+  Interrupt interrupt;
+  o.stop = interrupt.Check();
+  return ToPython(RunInterruptible<nlohmann::ordered_json>([&] { return run(o); },
+                                                           &interrupt.flag, true));
+}
+
 py::dict TrajectoryArrays(const Trajectory& t) {
   py::dict out;
   for (const TrajectoryColumn& c : t.columns) {
@@ -162,6 +402,10 @@ py::dict TrajectoryArrays(const Trajectory& t) {
 class PyProblem {
  public:
   explicit PyProblem(const std::string& path) : p_(OpenProblem(path)) {}
+  /// load(path) and Problem(path): a str or os.PathLike.
+  static PyProblem Load(const py::handle& path) {
+    return PyProblem(PathArg(path, "path", "must be a problem file's path (str or os.PathLike)"));
+  }
 
   std::string Kind() const { return p_->Kind(); }
   std::string Name() const { return p_->Name(); }
@@ -169,16 +413,23 @@ class PyProblem {
   py::object Baseline() const { return ToPython(p_->BaselineJson()); }
   py::object Scenarios() const { return ToPython(p_->ScenariosJson()); }
 
-  py::object Simulate(const py::object& gains, bool trajectory, long scenario, long plant,
-                      long noise, long stride, int threads) const {
-    CheckThreads(threads);
-    const nlohmann::json g = FromPython(gains, "gains");
+  py::object Simulate(const py::object& gains_arg, const py::object& trajectory_arg,
+                      const py::object& scenario, const py::object& plant,
+                      const py::object& noise, const py::object& stride,
+                      const py::object& threads_arg) const {
+    const nlohmann::json g = Gains(gains_arg);
+    const bool trajectory = Flag(trajectory_arg, "trajectory");
+    const TrajectoryRequest which{Index(scenario, "scenario"), Index(plant, "plant"),
+                                  Index(noise, "noise"),
+                                  Integer<long>(stride, "stride", 1, LONG_MAX,
+                                                "must be an integer >= 1")};
+    const int threads = Threads(threads_arg);
     const ProblemApi& p = *p_;
     using Result = std::pair<nlohmann::ordered_json, std::optional<Trajectory>>;
     Result r = RunInterruptible<Result>(
         [&]() -> Result {
           std::optional<Trajectory> traj;
-          if (trajectory) traj = p.Record(g, TrajectoryRequest{scenario, plant, noise, stride});
+          if (trajectory) traj = p.Record(g, which);
           return {p.Simulate(g, threads), std::move(traj)};
         },
         nullptr, false);
@@ -187,61 +438,40 @@ class PyProblem {
     return out;
   }
 
-  py::object Check(const py::object& gains, int threads) const {
-    CheckThreads(threads);
-    const nlohmann::json g = FromPython(gains, "gains");
+  py::object Check(const py::object& gains_arg, const py::object& threads_arg) const {
+    const nlohmann::json g = Gains(gains_arg);
+    const int threads = Threads(threads_arg);
     const ProblemApi& p = *p_;
     return ToPython(RunInterruptible<nlohmann::ordered_json>(
         [&] { return p.Check(g, threads); }, nullptr, false));
   }
 
-  py::object Tune(long budget, std::uint64_t seed, int threads, const std::string& algorithm,
-                  double time_limit, const py::object& holdout, const py::object& out,
-                  const std::vector<std::string>& gains_from) const {
-    Interrupt interrupt;
+  py::object Tune(const py::object& budget, const py::object& seed, const py::object& threads,
+                  const py::object& algorithm, const py::object& time_limit,
+                  const py::object& holdout, const py::object& out,
+                  const py::object& gains_from) const {
+    const SearchArgs a(budget, seed, threads, holdout, out);
     ProblemTuneOptions o;
-    o.algorithm = algorithm;
-    o.budget = budget;
-    o.seed = seed;
-    o.threads = threads;
-    o.time_limit = time_limit;
-    o.holdout = holdout.is_none() ? -1 : holdout.cast<int>();
-    o.out = OutDir(out);
-    o.gains_from = gains_from;
-    o.stop = interrupt.Check();
+    o.algorithm = Text(algorithm, "algorithm", "must be a string (one of " + AlgorithmNames() + ")");
+    o.time_limit = Seconds(time_limit, "time_limit");
+    o.gains_from = PathList(gains_from, "gains_from");
     const ProblemApi& p = *p_;
-    return ToPython(RunInterruptible<nlohmann::ordered_json>([&] { return p.Tune(o); },
-                                                             &interrupt.flag, true));
+    return RunSearch(o, a, [&p](const ProblemTuneOptions& x) { return p.Tune(x); });
   }
 
-  py::object Pareto(const std::string& metric, int points, long budget, std::uint64_t seed,
-                    int threads, const py::object& holdout, const py::object& out) const {
-    Interrupt interrupt;
+  py::object Pareto(const py::object& metric, const py::object& points, const py::object& budget,
+                    const py::object& seed, const py::object& threads, const py::object& holdout,
+                    const py::object& out) const {
     ProblemParetoOptions o;
-    o.metric = metric;
-    o.points = points;
-    o.budget = budget;
-    o.seed = seed;
-    o.threads = threads;
-    o.holdout = holdout.is_none() ? -1 : holdout.cast<int>();
-    o.out = OutDir(out);
-    o.stop = interrupt.Check();
+    o.metric = Text(metric, "metric", "must be a string (a metric's name)");
+    o.points = Integer<int>(points, "points", 1, kMaxParetoPoints,
+                            "must be an integer in 1.." + std::to_string(kMaxParetoPoints));
+    const SearchArgs a(budget, seed, threads, holdout, out);
     const ProblemApi& p = *p_;
-    return ToPython(RunInterruptible<nlohmann::ordered_json>([&] { return p.Pareto(o); },
-                                                             &interrupt.flag, true));
+    return RunSearch(o, a, [&p](const ProblemParetoOptions& x) { return p.Pareto(x); });
   }
 
  private:
-  /// An out= argument (str or os.PathLike; None: no files) as a path ("" for None).
-  static std::string OutDir(const py::object& out) {
-    if (out.is_none()) return "";
-    const std::string dir = py::str(py::module_::import("os").attr("fspath")(out));
-    if (dir.empty()) throw InputError("out", 0, "", "must not be empty");
-    return dir;
-  }
-  static void CheckThreads(int threads) {
-    if (threads < 1 || threads > 256) throw InputError("threads", 0, "", "must be in 1..256");
-  }
   std::unique_ptr<ProblemApi> p_;
 };
 
@@ -252,7 +482,10 @@ PYBIND11_MODULE(dobtc, m) {
   using dobtc::python::PyProblem;
   m.doc() =
       "dobtc: disturbance-observer-based terminal sliding mode control, simulated, checked and "
-      "tuned (the dobtc CLI's library). dobtc.load(path) reads a channel or vehicle problem.";
+      "tuned (the dobtc CLI's library). dobtc.load(path) reads a channel or vehicle problem.\n"
+      "Bad input, a wrongly typed argument too, raises ValueError with one line naming the key "
+      "('budget: must be an integer in 1..1000000000, got 'x' (str)'). Integers are ints or "
+      "numpy integers (not bools, not floats such as 3000.0).";
   m.attr("__version__") = DOBTC_VERSION;
   // Bad input: ValueError with the CLI's one-line message (without its "dobtc: ").
   py::register_exception_translator([](std::exception_ptr e) {
@@ -266,7 +499,8 @@ PYBIND11_MODULE(dobtc, m) {
   });
   py::class_<PyProblem>(m, "Problem",
                         "A problem file of either kind (SPEC 8 channel, SPEC 10 vehicle).")
-      .def(py::init<const std::string&>(), py::arg("path"))
+      .def(py::init([](const py::object& path) { return PyProblem::Load(path); }),
+           py::arg("path"))
       .def_property_readonly("kind", &PyProblem::Kind, "'channel' or 'vehicle'")
       .def_property_readonly("name", &PyProblem::Name)
       .def_property_readonly("path", &PyProblem::Path)
@@ -278,13 +512,14 @@ PYBIND11_MODULE(dobtc, m) {
            py::arg("noise") = 0, py::arg("stride") = 1, py::arg("threads") = 2,
            "simulate --json's content; with trajectory=True also 'trajectory': numpy arrays "
            "of one rollout (t, r, xa, xb, U, d, dhat, zeta; vehicles per channel and omega, "
-           "omega_cmd, saturated)")
+           "omega_cmd, saturated). gains: None or a dict; trajectory: a bool; scenario, plant, "
+           "noise, stride, threads: ints")
       .def("check", &PyProblem::Check, py::arg("gains") = py::none(), py::arg("threads") = 2,
            "check --json's content")
       .def("tune", &PyProblem::Tune, py::arg("budget") = 3000, py::arg("seed") = 1,
            py::arg("threads") = 2, py::arg("algorithm") = "pipeline", py::arg("time_limit") = 0.0,
            py::arg("holdout") = py::none(), py::arg("out") = py::none(),
-           py::arg("gains_from") = std::vector<std::string>{},
+           py::arg("gains_from") = py::list(),
            "summary.json's content; with out=DIR the CLI's files are written there. Ctrl-C "
            "returns the best point so far (interrupted: True)")
       .def("pareto", &PyProblem::Pareto, py::arg("metric") = "tv_per_s", py::arg("points") = 8,
@@ -292,6 +527,6 @@ PYBIND11_MODULE(dobtc, m) {
            py::arg("holdout") = py::none(), py::arg("out") = py::none(),
            "front.json's content; with out=DIR the CLI's files are written there (front.json, "
            "front.csv, point-NN.json, front.png). Ctrl-C returns the rungs run so far");
-  m.def("load", [](const std::string& path) { return PyProblem(path); }, py::arg("path"),
+  m.def("load", [](const py::object& path) { return PyProblem::Load(path); }, py::arg("path"),
         "Reads a problem file (TOML) of either kind.");
 }
