@@ -5,9 +5,9 @@
 //   p.simulate(gains=None, trajectory=False, scenario=0, plant=0, noise=0, stride=1, threads=2)
 //   p.check(gains=None, threads=2)
 //   p.tune(budget=3000, seed=1, threads=2, algorithm="pipeline", time_limit=0, holdout=None,
-//          out=None, gains_from=[])
+//          out=None, gains_from=[], progress=None)
 //   p.pareto(metric="tv_per_s", points=8, budget=3000, seed=1, threads=2, holdout=None,
-//            out=None)
+//            out=None, progress=None)
 //
 // Results are the CLI's JSON as Python objects (dicts keep the CLI's key order; JSON's null,
 // which the CLI writes for a non-finite number, is None). Bad input raises ValueError with the
@@ -21,10 +21,14 @@
 // draws) are the library's to check, with its messages.
 //
 // The work runs on a worker thread with the GIL released; the calling thread wakes every
-// kPollSeconds to run Python's signal handlers (PyErr_CheckSignals): Ctrl-C during tune or
-// pareto sets the search's stop flag and the call returns the best point so far
-// ("interrupted": true, "signal": "SIGINT (Ctrl-C)"), as the CLI does; during simulate or
-// check, KeyboardInterrupt is raised once the rollouts end.
+// kPollSeconds to run Python's signal handlers (PyErr_CheckSignals) and, for tune and pareto,
+// to hand the library's newest progress report to progress= (a dict, at most every
+// kProgressSeconds, and the last report when the run ends). Ctrl-C during tune or pareto sets
+// the search's stop flag and the call returns the best point so far ("interrupted": true,
+// "signal": "SIGINT (Ctrl-C)"), as the CLI does; during simulate or check, KeyboardInterrupt is
+// raised once the rollouts end. An exception from progress= stops the search the same way and
+// is raised once the library returns (the result is dropped; with out= the stopped run's files
+// are written, their "signal" naming the exception).
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -39,6 +43,7 @@
 #include <functional>
 #include <future>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -63,6 +68,8 @@ namespace {
 /// How often the waiting thread takes the GIL to run Python's signal handlers [s]: short
 /// enough for Ctrl-C to feel immediate, long enough to cost nothing.
 constexpr double kPollSeconds = 0.05;
+/// The least time between two calls of progress= [s] (the library reports about as often).
+constexpr double kProgressSeconds = 0.25;
 /// tune's and pareto's largest budget (the api layer's: a billion evaluations).
 constexpr long kMaxBudget = 1'000'000'000;
 
@@ -249,6 +256,13 @@ long Index(const py::handle& o, const std::string& key) {
   return Integer<long>(o, key, 0, LONG_MAX, "must be an integer >= 0");
 }
 
+/// progress=: None or a callable.
+py::object Callback(const py::handle& o, const std::string& key) {
+  if (!o.is_none() && PyCallable_Check(o.ptr()) == 0)
+    BadArgument(key, "must be None or a callable (given a dict of the progress)", o);
+  return py::reinterpret_borrow<py::object>(o);
+}
+
 /// A gains value (the --gains JSON form as dicts, lists and numbers) as JSON; `where` names it
 /// ("gains", "gains.roll.K").
 nlohmann::json FromPython(const py::handle& o, const std::string& where) {
@@ -308,14 +322,15 @@ nlohmann::json Gains(const py::handle& o) {
 struct SearchArgs {
   SearchArgs(const py::handle& budget_arg, const py::handle& seed_arg,
              const py::handle& threads_arg, const py::handle& holdout_arg,
-             const py::handle& out_arg)
+             const py::handle& out_arg, const py::handle& progress_arg)
       : budget(Integer<long>(budget_arg, "budget", 1, kMaxBudget,
                              "must be an integer in 1.." + std::to_string(kMaxBudget))),
         seed(Integer<std::uint64_t>(seed_arg, "seed", 0, UINT64_MAX,
                                     "must be an integer in 0..2^64-1")),
         threads(Threads(threads_arg)),
         holdout(Holdout(holdout_arg)),
-        out(OutDir(out_arg, "out")) {}
+        out(OutDir(out_arg, "out")),
+        progress(Callback(progress_arg, "progress")) {}
 
   /// Into ProblemTuneOptions or ProblemParetoOptions.
   template <typename Options>
@@ -332,17 +347,117 @@ struct SearchArgs {
   int threads;
   int holdout;
   std::string out;
+  py::object progress;  ///< None or a callable
 };
 
 // ---- Running the work ------------------------------------------------------------------------
 
+/// The stop flag of one call and the stop's name (Ctrl-C's, or the progress callback's).
+class Interrupt {
+ public:
+  /// The first call names the stop; the name is written before the flag is set, and the
+  /// library reads it only once it sees the flag.
+  void Stop(std::string why) {
+    if (flag_.load()) return;
+    reason_ = std::move(why);
+    flag_.store(true);
+  }
+  StopCheck Check() {
+    StopCheck c;
+    c.flag = &flag_;
+    c.reason = [this] { return reason_; };
+    return c;
+  }
+
+ private:
+  std::atomic<bool> flag_{false};
+  std::string reason_ = "SIGINT (Ctrl-C)";  // the CLI's word for it
+};
+
+py::object Finite(double x) { return std::isfinite(x) ? py::object(py::float_(x)) : py::none(); }
+
+py::dict ProgressDict(const TuneProgress& p) {
+  py::dict d;
+  d["evaluations"] = p.evaluations;
+  d["budget"] = p.budget;
+  d["elapsed"] = p.elapsed;
+  d["best_cost"] = Finite(p.best_cost);  // None until a feasible point
+  d["stage"] = p.stage;
+  return d;
+}
+
+py::dict ProgressDict(const ParetoProgress& p) {
+  py::dict d;
+  d["rung"] = p.rung;
+  d["rungs"] = p.rungs;
+  d["rung_name"] = p.rung_name;
+  d["evaluations"] = p.evaluations;
+  d["budget"] = p.budget;
+  d["elapsed"] = p.elapsed;
+  d["tune"] = ProgressDict(p.tune);
+  return d;
+}
+
+/// The library's progress reports (made on its threads, without the GIL) for a Python callable
+/// on the calling thread: Post keeps the newest; Deliver (GIL held) calls the callable with it
+/// if it is new and kProgressSeconds have passed since the last call, or at once if `last`.
+template <typename Progress>
+class ProgressRelay {
+ public:
+  explicit ProgressRelay(py::object callback) : callback_(std::move(callback)) {}
+  bool Active() const { return !callback_.is_none(); }
+
+  void Post(const Progress& p) {
+    std::lock_guard<std::mutex> lock(mu_);
+    latest_ = p;
+    ++posted_;
+  }
+
+  void Deliver(bool last) {
+    const auto now = std::chrono::steady_clock::now();
+    if (!last && called_ && now - last_call_ < std::chrono::duration<double>(kProgressSeconds))
+      return;
+    Progress p;
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      if (posted_ == delivered_) return;
+      delivered_ = posted_;
+      p = latest_;
+    }
+    called_ = true;
+    last_call_ = now;
+    callback_(ProgressDict(p));
+  }
+
+ private:
+  py::object callback_;
+  std::mutex mu_;
+  Progress latest_;
+  unsigned long posted_ = 0, delivered_ = 0;
+  bool called_ = false;
+  std::chrono::steady_clock::time_point last_call_;
+};
+
+/// What stopped a search: a KeyboardInterrupt is Ctrl-C, anything else the progress callback's.
+std::string StopName(const py::error_already_set& e) {
+  if (e.matches(PyExc_KeyboardInterrupt)) return "SIGINT (Ctrl-C)";
+  std::string type = "an exception";
+  try {
+    type = py::str(e.type().attr("__name__")).cast<std::string>();
+  } catch (const std::exception&) {
+  }
+  return "an exception in the progress callback (" + type + ")";
+}
+
 /// Runs `work` on a worker thread with the GIL released; every kPollSeconds the calling thread
-/// runs Python's signal handlers. A handler's exception (KeyboardInterrupt) sets `stop` (when
-/// given) and is raised after the work ends, unless `swallow_interrupt` (the work returned its
-/// own interrupted result). The work's exception is rethrown here.
+/// runs Python's signal handlers and `on_wake(false)` (if given). A handler's exception
+/// (KeyboardInterrupt) or on_wake's stops `interrupt` (when given) and is raised after the work
+/// ends, unless it is a KeyboardInterrupt and `swallow_interrupt` (the work returned its own
+/// interrupted result). The work's exception is rethrown here. Once the work has ended well and
+/// nothing stopped it, on_wake(true) runs (its exception is raised).
 template <typename T>
-T RunInterruptible(const std::function<T()>& work, std::atomic<bool>* stop,
-                   bool swallow_interrupt) {
+T RunInterruptible(const std::function<T()>& work, Interrupt* interrupt, bool swallow_interrupt,
+                   const std::function<void(bool)>& on_wake = nullptr) {
   std::packaged_task<T()> task(work);
   std::future<T> done = task.get_future();
   std::optional<py::error_already_set> pending;
@@ -353,38 +468,42 @@ T RunInterruptible(const std::function<T()>& work, std::atomic<bool>* stop,
     while (done.wait_for(period) != std::future_status::ready) {
       if (pending) continue;
       py::gil_scoped_acquire acquire;
-      if (PyErr_CheckSignals() != 0) {
-        pending.emplace();  // fetches the error
-        if (stop) stop->store(true);
+      // Nothing may leave this loop by an exception: the worker is still running.
+      try {
+        if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+        if (on_wake) on_wake(false);
+      } catch (py::error_already_set& e) {
+        pending.emplace(std::move(e));
+      } catch (const std::exception& e) {
+        PyErr_SetString(PyExc_RuntimeError, e.what());
+        pending.emplace();
       }
+      if (pending && interrupt) interrupt->Stop(StopName(*pending));
     }
     worker.join();
   }
   if (pending && !(swallow_interrupt && pending->matches(PyExc_KeyboardInterrupt)))
     throw std::move(*pending);
-  return done.get();
+  T result = done.get();
+  if (!pending && on_wake) on_wake(true);
+  return result;
 }
 
-/// The stop flag of one call and its name once Ctrl-C arrived.
-struct Interrupt {
-  std::atomic<bool> flag{false};
-  StopCheck Check() {
-    StopCheck c;
-    c.flag = &flag;
-    c.reason = [] { return std::string("SIGINT (Ctrl-C)"); };  // the CLI's word for it
-    return c;
-  }
-};
-
-/// tune or pareto: the shared arguments into `o`, the stop flag, `run(o)` on the worker
-/// thread; the result as Python objects.
-template <typename Options, typename Run>
+/// tune or pareto: the shared arguments into `o`, the stop flag, progress= relayed, `run(o)`
+/// on the worker thread; the result as Python objects.
+template <typename Progress, typename Options, typename Run>
 py::object RunSearch(Options& o, const SearchArgs& a, const Run& run) {
   a.Into(o);
   Interrupt interrupt;
   o.stop = interrupt.Check();
-  return ToPython(RunInterruptible<nlohmann::ordered_json>([&] { return run(o); },
-                                                           &interrupt.flag, true));
+  ProgressRelay<Progress> relay(a.progress);
+  std::function<void(bool)> on_wake;
+  if (relay.Active()) {
+    o.progress = [&relay](const Progress& p) { relay.Post(p); };
+    on_wake = [&relay](bool last) { relay.Deliver(last); };
+  }
+  return ToPython(RunInterruptible<nlohmann::ordered_json>([&] { return run(o); }, &interrupt,
+                                                           true, on_wake));
 }
 
 py::dict TrajectoryArrays(const Trajectory& t) {
@@ -449,26 +568,27 @@ class PyProblem {
   py::object Tune(const py::object& budget, const py::object& seed, const py::object& threads,
                   const py::object& algorithm, const py::object& time_limit,
                   const py::object& holdout, const py::object& out,
-                  const py::object& gains_from) const {
-    const SearchArgs a(budget, seed, threads, holdout, out);
+                  const py::object& gains_from, const py::object& progress) const {
+    const SearchArgs a(budget, seed, threads, holdout, out, progress);
     ProblemTuneOptions o;
     o.algorithm = Text(algorithm, "algorithm", "must be a string (one of " + AlgorithmNames() + ")");
     o.time_limit = Seconds(time_limit, "time_limit");
     o.gains_from = PathList(gains_from, "gains_from");
     const ProblemApi& p = *p_;
-    return RunSearch(o, a, [&p](const ProblemTuneOptions& x) { return p.Tune(x); });
+    return RunSearch<TuneProgress>(o, a, [&p](const ProblemTuneOptions& x) { return p.Tune(x); });
   }
 
   py::object Pareto(const py::object& metric, const py::object& points, const py::object& budget,
                     const py::object& seed, const py::object& threads, const py::object& holdout,
-                    const py::object& out) const {
+                    const py::object& out, const py::object& progress) const {
     ProblemParetoOptions o;
     o.metric = Text(metric, "metric", "must be a string (a metric's name)");
     o.points = Integer<int>(points, "points", 1, kMaxParetoPoints,
                             "must be an integer in 1.." + std::to_string(kMaxParetoPoints));
-    const SearchArgs a(budget, seed, threads, holdout, out);
+    const SearchArgs a(budget, seed, threads, holdout, out, progress);
     const ProblemApi& p = *p_;
-    return RunSearch(o, a, [&p](const ProblemParetoOptions& x) { return p.Pareto(x); });
+    return RunSearch<ParetoProgress>(o, a,
+                                     [&p](const ProblemParetoOptions& x) { return p.Pareto(x); });
   }
 
  private:
@@ -519,14 +639,21 @@ PYBIND11_MODULE(dobtc, m) {
       .def("tune", &PyProblem::Tune, py::arg("budget") = 3000, py::arg("seed") = 1,
            py::arg("threads") = 2, py::arg("algorithm") = "pipeline", py::arg("time_limit") = 0.0,
            py::arg("holdout") = py::none(), py::arg("out") = py::none(),
-           py::arg("gains_from") = py::list(),
+           py::arg("gains_from") = py::list(), py::arg("progress") = py::none(),
            "summary.json's content; with out=DIR the CLI's files are written there. Ctrl-C "
-           "returns the best point so far (interrupted: True)")
+           "returns the best point so far (interrupted: True). progress: None or a callable, "
+           "called on this thread with the newest report at most 4 times a second (and the last "
+           "when the run ends, if not yet given): {evaluations, "
+           "budget, elapsed, best_cost (None until feasible), stage}; if it raises, the tune "
+           "stops as on Ctrl-C and the exception is raised")
       .def("pareto", &PyProblem::Pareto, py::arg("metric") = "tv_per_s", py::arg("points") = 8,
            py::arg("budget") = 3000, py::arg("seed") = 1, py::arg("threads") = 2,
            py::arg("holdout") = py::none(), py::arg("out") = py::none(),
+           py::arg("progress") = py::none(),
            "front.json's content; with out=DIR the CLI's files are written there (front.json, "
-           "front.csv, point-NN.json, front.png). Ctrl-C returns the rungs run so far");
+           "front.csv, point-NN.json, front.png). Ctrl-C returns the rungs run so far. progress: "
+           "as tune's, with {rung, rungs, rung_name, evaluations, budget, elapsed, tune} "
+           "(evaluations over the whole ladder, tune the running rung's own)");
   m.def("load", [](const py::object& path) { return PyProblem::Load(path); }, py::arg("path"),
         "Reads a problem file (TOML) of either kind.");
 }

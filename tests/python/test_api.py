@@ -2,6 +2,8 @@
 # trajectories), check, tune (with and without out=), pareto.
 import json
 import os
+import threading
+import time
 
 import numpy as np
 import pytest
@@ -111,3 +113,74 @@ def test_pareto_returns_the_front():
     f = dobtc.load(CHANNEL).pareto(metric="tv_per_s", points=2, budget=200, seed=1)
     assert f["metric"] == "tv_per_s" and f["points_requested"] == 2
     assert len(f["points"]) <= 2 and "baseline" in f
+
+
+# ---- progress=: the library's reports as dicts, on the calling thread, a few times a second.
+
+TIMES = {"wall_time_s", "elapsed_s"}
+
+
+def masked(tree):
+    """The tree without wall-clock times."""
+    if isinstance(tree, dict):
+        return {k: masked(v) for k, v in tree.items() if k not in TIMES}
+    if isinstance(tree, list):
+        return [masked(v) for v in tree]
+    return tree
+
+
+class Recorder:
+    def __init__(self):
+        self.calls, self.times, self.threads = [], [], set()
+
+    def __call__(self, report):
+        self.calls.append(report)
+        self.times.append(time.monotonic())
+        self.threads.add(threading.get_ident())
+
+
+def test_tune_progress_reports_increasing_evaluations_a_few_times_a_second():
+    p = dobtc.load(CHANNEL)
+    r = Recorder()
+    s = p.tune(budget=1_000_000, seed=1, time_limit=1.5, progress=r)
+    assert len(r.calls) >= 3, r.calls
+    evaluations = [c["evaluations"] for c in r.calls]
+    assert evaluations == sorted(set(evaluations)), evaluations  # strictly increasing
+    assert 0 < evaluations[-1] <= s["evaluations"]
+    for c in r.calls:
+        assert list(c) == ["evaluations", "budget", "elapsed", "best_cost", "stage"]
+        assert c["budget"] == 1_000_000 and isinstance(c["stage"], str) and c["stage"]
+        assert c["best_cost"] is None or isinstance(c["best_cost"], float)
+    elapsed = [c["elapsed"] for c in r.calls]
+    assert elapsed == sorted(elapsed)
+    gaps = [b - a for a, b in zip(r.times, r.times[1:])]
+    assert min(gaps[:-1], default=1.0) >= 0.2, gaps  # throttled (the last report may be sooner)
+    assert len(r.calls) <= 1.5 / 0.25 + 3
+    assert r.threads == {threading.get_ident()}  # the calling thread's, with the GIL
+
+
+def test_tune_progress_changes_nothing():
+    p = dobtc.load(VEHICLE)
+    r = Recorder()
+    a = p.tune(budget=24, seed=3, progress=r)
+    b = p.tune(budget=24, seed=3)
+    assert masked(a) == masked(b)
+    # The last call has the library's last report (it reports now and then, not every
+    # evaluation, so that may be before the run's last).
+    assert r.calls and 0 < r.calls[-1]["evaluations"] <= a["evaluations"]
+
+
+def test_pareto_progress_reports_the_ladder():
+    p = dobtc.load(CHANNEL)
+    r = Recorder()
+    a = p.pareto(metric="tv_per_s", points=2, budget=200, seed=1, progress=r)
+    assert masked(a) == masked(p.pareto(metric="tv_per_s", points=2, budget=200, seed=1))
+    assert r.calls
+    evaluations = [c["evaluations"] for c in r.calls]
+    assert evaluations == sorted(evaluations) and evaluations[-1] > 0
+    for c in r.calls:
+        assert list(c) == ["rung", "rungs", "rung_name", "evaluations", "budget", "elapsed",
+                           "tune"]
+        assert 1 <= c["rung"] <= c["rungs"] and c["budget"] == 200
+        assert set(c["tune"]) == {"evaluations", "budget", "elapsed", "best_cost", "stage"}
+        assert c["tune"]["evaluations"] <= c["evaluations"]

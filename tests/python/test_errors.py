@@ -91,6 +91,7 @@ BAD = {
     ("tune", "holdout"): [1.5, -2, 10001, "1", True],
     ("tune", "out"): [3, b"dir", ["dir"], ""],
     ("tune", "gains_from"): ["x.json", 3, [3], [""], [None]],
+    ("tune", "progress"): [3, "print", [print]],
     ("pareto", "metric"): [3, None, b"tv_per_s"],
     ("pareto", "points"): [2.0, "2", None, True, 0, 65],
     ("pareto", "budget"): [1e308, 120.0, "x", None, 0, BIG],
@@ -98,6 +99,7 @@ BAD = {
     ("pareto", "threads"): [None, 2.0, 0],
     ("pareto", "holdout"): [1.5, -2],
     ("pareto", "out"): [3, b"dir", ""],
+    ("pareto", "progress"): [3, "print"],
 }
 CASES = [(f, k, v) for (f, k), values in BAD.items() for v in values]
 
@@ -163,6 +165,8 @@ def test_a_bad_argument_is_one_line_naming_its_key(function, key, value):
                             "(bytes)"),
     ("tune", {"gains_from": "g.json"}, "gains_from: must be a list of paths (str or "
                                        "os.PathLike, not empty), got 'g.json' (str)"),
+    ("tune", {"progress": 3}, "progress: must be None or a callable (given a dict of the "
+                              "progress), got 3 (int)"),
     ("simulate", {"gains": 5}, "gains: must be None or a dict of gains (the --gains JSON form), "
                                "got 5 (int)"),
     ("simulate", {"gains": {"K": None, 7: 1}}, "gains: keys must be strings, got 7 (int)"),

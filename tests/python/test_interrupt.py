@@ -8,6 +8,8 @@ import signal
 import threading
 import time
 
+import pytest
+
 import dobtc
 from conftest import CHANNEL, VEHICLE
 
@@ -57,11 +59,13 @@ def test_sigint_during_simulate_raises_keyboard_interrupt():
         timer.join()
 
 
-def test_the_gil_is_released_while_a_tune_runs():
+@pytest.mark.parametrize("progress", [None, lambda report: None], ids=["quiet", "progress"])
+def test_the_gil_is_released_while_a_tune_runs(progress):
     # Another Python thread keeps running during the call: the longest pause between its steps
     # is far shorter than the call (with the GIL held it would be the whole call).
     p = dobtc.load(CHANNEL)
-    worker = threading.Thread(target=p.tune, kwargs={"budget": 1_000_000, "time_limit": 2.0})
+    worker = threading.Thread(target=p.tune, kwargs={"budget": 1_000_000, "time_limit": 2.0,
+                                                     "progress": progress})
     start = time.monotonic()
     worker.start()
     last, longest = time.monotonic(), 0.0
@@ -72,3 +76,93 @@ def test_the_gil_is_released_while_a_tune_runs():
     call = time.monotonic() - start
     assert call > 1.5
     assert longest < call / 2
+
+
+# ---- An exception in progress= stops the search as Ctrl-C does and is raised after it.
+
+class Stop(Exception):
+    pass
+
+
+def raising_after(n):
+    calls = []
+
+    def progress(report):
+        calls.append(report)
+        if len(calls) == n:
+            raise Stop(f"after {n}")
+
+    return progress, calls
+
+
+def test_a_raising_progress_callback_stops_the_tune_and_propagates(tmp_path):
+    p = dobtc.load(VEHICLE)
+    progress, calls = raising_after(2)
+    start = time.monotonic()
+    try:
+        p.tune(budget=1_000_000, seed=1, progress=progress, out=str(tmp_path / "run"))
+    except Stop as e:
+        assert str(e) == "after 2"
+    else:
+        raise AssertionError("no Stop")
+    assert time.monotonic() - start < 30
+    assert len(calls) == 2  # never called again once it raised
+    # The stopped run's files are written as for Ctrl-C, naming the exception.
+    s = json.loads((tmp_path / "run" / "summary.json").read_text())
+    assert s["interrupted"] is True and s["evaluations"] < 1_000_000
+    assert s["signal"] == "an exception in the progress callback (Stop)"
+    # The next call runs whole.
+    t = p.tune(budget=12, seed=1)
+    assert t["interrupted"] is False and "signal" not in t
+
+
+def test_a_raising_progress_callback_stops_the_pareto_ladder_and_propagates():
+    p = dobtc.load(CHANNEL)
+    progress, calls = raising_after(1)
+    start = time.monotonic()
+    try:
+        p.pareto(points=8, budget=1_000_000, progress=progress)
+    except Stop:
+        pass
+    else:
+        raise AssertionError("no Stop")
+    assert time.monotonic() - start < 30
+    assert len(calls) == 1
+
+
+def test_a_raising_progress_callback_on_a_short_run_propagates():
+    # A run shorter than a poll period gets its report when it has ended: raised all the same.
+    p = dobtc.load(CHANNEL)
+
+    def progress(report):
+        raise Stop("short")
+
+    try:
+        p.tune(budget=30, seed=1, progress=progress)
+    except Stop:
+        pass
+    else:
+        raise AssertionError("no Stop")
+
+
+def test_keyboard_interrupt_from_the_progress_callback_is_ctrl_c():
+    # Ctrl-C while the callback runs raises KeyboardInterrupt inside it: that is Ctrl-C, the call
+    # returns the best point so far.
+    p = dobtc.load(CHANNEL)
+
+    def progress(report):
+        raise KeyboardInterrupt
+
+    s = p.tune(budget=1_000_000, seed=1, progress=progress)
+    assert s["interrupted"] is True and s["signal"] == "SIGINT (Ctrl-C)"
+    assert s["evaluations"] < 1_000_000
+
+
+def test_sigint_stops_a_tune_with_progress():
+    p = dobtc.load(CHANNEL)
+    calls = []
+    timer = interrupt_after(1.0)
+    s = p.tune(budget=1_000_000, seed=1, progress=calls.append)
+    timer.join()
+    assert s["interrupted"] is True and s["signal"] == "SIGINT (Ctrl-C)"
+    assert calls and calls[-1]["evaluations"] <= s["evaluations"]
