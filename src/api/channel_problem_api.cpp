@@ -12,6 +12,7 @@
 #include "dobtc/batch.hpp"
 #include "dobtc/check_report.hpp"
 #include "dobtc/json_io.hpp"
+#include "dobtc/objective.hpp"
 #include "dobtc/rollout.hpp"
 #include "dobtc/rollout_farm.hpp"
 #include "dobtc/simulate_json.hpp"
@@ -40,6 +41,19 @@ class ChannelProblemApi : public ProblemApi {
   nlohmann::ordered_json Simulate(const nlohmann::json& gains, int threads) const override {
     const Gains g = GainsOf(gains);
     return ChannelSimulateJson(p_, g, Rollouts(g, threads));
+  }
+
+  nlohmann::ordered_json Evaluate(const std::vector<nlohmann::json>& gains,
+                                  int threads) const override {
+    CheckEvaluateArgs(gains.size(), threads);
+    std::vector<Design> designs;
+    std::vector<nlohmann::ordered_json> forms;
+    for (const nlohmann::json& g : gains) {
+      designs.push_back({GainsOf(g)});
+      forms.push_back(GainsToOrderedJson(designs.back().front()));
+    }
+    const ObjectiveEvaluator ev(p_, threads);  // as tune's: normalised by the baseline
+    return EvaluationsJson(forms, ev.EvaluateMany(designs), ev.ConstraintNames());
   }
 
   RunOutcome SimulateToFiles(const SimulateFiles& f, int threads) const override {

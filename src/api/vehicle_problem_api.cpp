@@ -10,6 +10,7 @@
 #include "dobtc/atomic_file.hpp"
 #include "dobtc/errors.hpp"
 #include "dobtc/json_io.hpp"
+#include "dobtc/vehicle_objective.hpp"
 #include "dobtc/rollout_farm.hpp"
 #include "dobtc/simulate_json.hpp"
 #include "dobtc/vehicle_check_json.hpp"
@@ -38,6 +39,21 @@ class VehicleProblemApi : public ProblemApi {
   nlohmann::ordered_json Simulate(const nlohmann::json& gains, int threads) const override {
     const VehicleFarm farm(p_, threads);  // as dobtc simulate: the same bits
     return SimulateVehicleJson(p_, GainsOf(gains), threads, farm.Runner());
+  }
+
+  nlohmann::ordered_json Evaluate(const std::vector<nlohmann::json>& gains,
+                                  int threads) const override {
+    CheckEvaluateArgs(gains.size(), threads);
+    std::vector<Design> designs;
+    std::vector<nlohmann::ordered_json> forms;
+    for (const nlohmann::json& g : gains) {
+      const VehicleGains v = GainsOf(g);
+      designs.push_back(ToDesign(v));
+      forms.push_back(VehicleGainsToJson(v));
+    }
+    // As tune's (without --gains-from): normalised by the baseline, the rollouts over the ranks.
+    const VehicleObjectiveEvaluator ev(p_, p_.baseline, threads);
+    return EvaluationsJson(forms, ev.EvaluateMany(designs), ev.ConstraintNames());
   }
 
   RunOutcome SimulateToFiles(const SimulateFiles& f, int threads) const override {

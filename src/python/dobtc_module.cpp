@@ -4,6 +4,7 @@
 //   p.kind, p.name, p.path, p.baseline, p.scenarios
 //   p.simulate(gains=None, trajectory=False, scenario=0, plant=0, noise=0, stride=1, threads=2)
 //   p.check(gains=None, threads=2)
+//   p.evaluate(gains=(None,), threads=2)
 //   p.tune(budget=3000, seed=1, threads=2, algorithm="pipeline", time_limit=0, holdout=None,
 //          out=None, gains_from=[], progress=None)
 //   p.pareto(metric="tv_per_s", points=8, budget=3000, seed=1, threads=2, holdout=None,
@@ -565,6 +566,27 @@ class PyProblem {
         [&] { return p.Check(g, threads); }, nullptr, false));
   }
 
+  py::object Evaluate(const py::object& gains_arg, const py::object& threads_arg) const {
+    const std::string what = "must be a list of gain sets (each None or a dict), 1.." +
+                             std::to_string(kMaxEvaluateBatch) + " of them";
+    if (!PyList_Check(gains_arg.ptr()) && !PyTuple_Check(gains_arg.ptr()))
+      BadArgument("gains", what, gains_arg);
+    const py::sequence seq = py::reinterpret_borrow<py::sequence>(gains_arg);
+    if (seq.size() < 1 || seq.size() > kMaxEvaluateBatch) BadArgument("gains", what, gains_arg);
+    std::vector<nlohmann::json> g;
+    for (std::size_t i = 0; i < seq.size(); ++i) {
+      const py::object e = seq[i];
+      const std::string key = "gains[" + std::to_string(i) + "]";
+      if (!e.is_none() && !PyDict_Check(e.ptr()))
+        BadArgument(key, "must be None or a dict of gains (the --gains JSON form)", e);
+      g.push_back(FromPython(e, key));
+    }
+    const int threads = Threads(threads_arg);
+    const ProblemApi& p = *p_;
+    return ToPython(RunInterruptible<nlohmann::ordered_json>(
+        [&] { return p.Evaluate(g, threads); }, nullptr, false));
+  }
+
   py::object Tune(const py::object& budget, const py::object& seed, const py::object& threads,
                   const py::object& algorithm, const py::object& time_limit,
                   const py::object& holdout, const py::object& out,
@@ -636,6 +658,11 @@ PYBIND11_MODULE(dobtc, m) {
            "noise, stride, threads: ints")
       .def("check", &PyProblem::Check, py::arg("gains") = py::none(), py::arg("threads") = 2,
            "check --json's content")
+      .def("evaluate", &PyProblem::Evaluate, py::arg("gains") = py::make_tuple(py::none()),
+           py::arg("threads") = 2,
+           "tune's objective of each gain set in gains (a list; None: the baseline), in one "
+           "batch: a list of {gains, cost, feasible, max_violation, constraints}, the numbers "
+           "the search gives the same points (summary.json's baseline and tuned costs)")
       .def("tune", &PyProblem::Tune, py::arg("budget") = 3000, py::arg("seed") = 1,
            py::arg("threads") = 2, py::arg("algorithm") = "pipeline", py::arg("time_limit") = 0.0,
            py::arg("holdout") = py::none(), py::arg("out") = py::none(),

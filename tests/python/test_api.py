@@ -109,6 +109,27 @@ def test_tune_on_the_tuned_gains_simulates_them():
     assert r["gains"] == s["tuned"]["gains"]
 
 
+@pytest.mark.parametrize("path", [CHANNEL, VEHICLE])
+def test_evaluate_scores_points_as_the_search_does(path):
+    p = dobtc.load(path)
+    s = p.tune(budget=30, seed=3)
+    e = p.evaluate([None, s["tuned"]["gains"], s["baseline"]["gains"]])
+    assert [x["gains"] for x in e] == [p.baseline, s["tuned"]["gains"], s["baseline"]["gains"]]
+    # The search's numbers for the same points, to the bit: the baseline's and the tuned point's.
+    assert e[0]["cost"] == s["baseline"]["cost"] and e[0]["feasible"] == s["baseline"]["feasible"]
+    assert e[1]["cost"] == s["tuned"]["cost"] and e[1]["feasible"] == s["tuned"]["feasible"]
+    assert e[1]["max_violation"] == s["tuned"]["max_violation"]
+    assert e[2] == e[0]
+    # The search keeps the better point (IsBetter: feasible first, then the cost if feasible, the
+    # violation if not): the tuned one.
+    a, b = e[1], e[0]
+    better = (a["feasible"] and not b["feasible"]) or (a["feasible"] == b["feasible"] and (
+        a["cost"] <= b["cost"] if a["feasible"] else a["max_violation"] <= b["max_violation"]))
+    assert better and set(e[0]["constraints"]) == set(e[1]["constraints"]) != set()
+    # One point alone, on one thread: the same as within the batch.
+    assert p.evaluate([s["tuned"]["gains"]], threads=1) == [e[1]]
+
+
 def test_pareto_returns_the_front():
     f = dobtc.load(CHANNEL).pareto(metric="tv_per_s", points=2, budget=200, seed=1)
     assert f["metric"] == "tv_per_s" and f["points_requested"] == 2

@@ -83,6 +83,8 @@ BAD = {
     ("simulate", "threads"): [None, 2.0, "2", True, 0, 257, BIG],
     ("check", "gains"): [5, [1.0], "x"],
     ("check", "threads"): [None, 2.0, np.float64(2), False],
+    ("evaluate", "gains"): [None, 5, {}, "x", [], [5], [[1.0]], [None, "K"], [{"K": object()}]],
+    ("evaluate", "threads"): [None, 2.0, 0, 257],
     ("tune", "budget"): [1e308, 3000.0, "x", None, True, 0, 10**9 + 1, BIG, np.float64(30)],
     ("tune", "seed"): [-1, 2**64, 1.0, "1", None, True],
     ("tune", "threads"): [None, 2.0, "2", True, 0, 300],
@@ -121,10 +123,10 @@ def keywords(function):
 
 
 def test_every_keyword_of_every_function_has_bad_cases():
-    functions = ["load", "Problem", "simulate", "check", "tune", "pareto"]
+    functions = ["load", "Problem", "simulate", "check", "evaluate", "tune", "pareto"]
     public = {n for n in dir(dobtc.Problem) if not n.startswith("_")}
     methods = {n for n in public if callable(getattr(dobtc.Problem, n))}
-    assert methods == {"simulate", "check", "tune", "pareto"}  # a new method needs cases here
+    assert methods == {"simulate", "check", "evaluate", "tune", "pareto"}  # a new method needs cases here
     assert {n for n in dir(dobtc) if callable(getattr(dobtc, n)) and not n.startswith("_")} == {
         "load", "Problem"}
     for f in functions:
@@ -140,7 +142,7 @@ def test_a_bad_argument_is_one_line_naming_its_key(function, key, value):
         call(function, **{key: value})
     message = str(e.value)
     assert "\n" not in message
-    assert re.match(rf"{key}(\.\w+)?: ", message), message
+    assert re.match(rf"{key}(\[\d+\])?(\.\w+)?: ", message), message
     assert ", got " in message and message.endswith(")"), message  # what was given, its type
 
 
@@ -172,6 +174,10 @@ def test_a_bad_argument_is_one_line_naming_its_key(function, key, value):
     ("simulate", {"gains": {"K": None, 7: 1}}, "gains: keys must be strings, got 7 (int)"),
     ("simulate", {"trajectory": 1}, "trajectory: must be True or False, got 1 (int)"),
     ("simulate", {"stride": 0}, "stride: must be an integer >= 1, got 0 (int)"),
+    ("evaluate", {"gains": None}, "gains: must be a list of gain sets (each None or a dict), "
+                                  "1..10000 of them, got None (NoneType)"),
+    ("evaluate", {"gains": [None, 5]}, "gains[1]: must be None or a dict of gains (the --gains "
+                                       "JSON form), got 5 (int)"),
     ("pareto", {"points": 2.0}, "points: must be an integer in 1..64, got 2.0 (float)"),
     ("pareto", {"metric": 3}, "metric: must be a string (a metric's name), got 3 (int)"),
     ("load", {"path": 3}, "path: must be a problem file's path (str or os.PathLike), got 3 (int)"),

@@ -104,6 +104,10 @@ struct CheckOutcome : RunOutcome {
   std::shared_ptr<const CheckedProblem> channel;
 };
 
+/// The most gain sets one Evaluate call takes (a batch of 10^4 channel points with 16 scenarios
+/// is about 0.1 GB of metrics; more is a loop of calls).
+constexpr std::size_t kMaxEvaluateBatch = 10'000;
+
 class ProblemApi {
  public:
   virtual ~ProblemApi() = default;
@@ -120,6 +124,14 @@ class ProblemApi {
   virtual nlohmann::ordered_json Simulate(const nlohmann::json& gains, int threads) const = 0;
   /// One rollout recorded (simulate --trajectory's columns, as numbers).
   virtual Trajectory Record(const nlohmann::json& gains, const TrajectoryRequest& which) const = 0;
+  /// tune's objective (SPEC 8 [objective]; a vehicle's, SPEC 10) of each gain set in `gains`
+  /// (each null: the baseline), in one batch of rollouts over `threads` threads: an array of
+  /// {"gains", "cost", "feasible", "max_violation", "constraints": {name: c_i}}, the numbers
+  /// the search scores the same points with (summary.json's "baseline" and "tuned" costs).
+  /// Normalised against the problem's own baseline, as tune without --gains-from. At most
+  /// kMaxEvaluateBatch gain sets (a batch holds every rollout's metrics).
+  virtual nlohmann::ordered_json Evaluate(const std::vector<nlohmann::json>& gains,
+                                          int threads) const = 0;
   /// check --json of `gains` (null: the baseline): CheckReport's tree.
   nlohmann::ordered_json Check(const nlohmann::json& gains, int threads) const {
     return CheckReport(gains, threads).json;
