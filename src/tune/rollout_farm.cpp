@@ -305,6 +305,26 @@ void LaneBlock(std::size_t lanes, int rank, int ranks, std::size_t* first, std::
 
 FarmStats GetFarmStats() { return Stats(); }
 
+namespace {
+
+/// A batch's request to the other ranks (empty when not farming): kLanes, the registration's
+/// id, the threads, the gain sets (each written by `put`) and the lanes.
+template <typename G, typename Lane, typename Put>
+std::string LaneRequest(const Registration& registration, int threads, const std::vector<G>& gains,
+                        const std::vector<Lane>& lanes, Put put) {
+  if (!Farming()) return {};
+  Writer w;
+  w.Put<unsigned char>(kLanes);
+  w.Put(registration.id);
+  w.Put<std::int32_t>(threads);
+  w.Put<std::uint64_t>(gains.size());
+  for (const G& g : gains) put(w, g);
+  w.PutAll(lanes);
+  return std::move(w.Text());
+}
+
+}  // namespace
+
 // ---- channel -----------------------------------------------------------------------------------
 
 struct ChannelFarm::Data {
@@ -331,17 +351,8 @@ ChannelFarm::ChannelFarm(const LoopSetup& setup, const std::vector<Disturbance>&
 std::vector<Metrics> ChannelFarm::Run(const std::vector<Gains>& gains,
                                       const std::vector<BatchLane>& lanes) const {
   const Data& d = *data_;
-  std::string request;
-  if (Farming()) {
-    Writer w;
-    w.Put<unsigned char>(kLanes);
-    w.Put(d.registration->id);
-    w.Put<std::int32_t>(threads_);
-    w.Put<std::uint64_t>(gains.size());
-    for (const Gains& g : gains) w.PutGains(g);
-    w.PutAll(lanes);
-    request = std::move(w.Text());
-  }
+  std::string request = LaneRequest(*d.registration, threads_, gains, lanes,
+                                    [](Writer& w, const Gains& g) { w.PutGains(g); });
   return Distribute<Metrics>(std::move(request), lanes.size(), [&](std::size_t a, std::size_t b) {
     const std::vector<BatchLane> block(lanes.begin() + static_cast<long>(a),
                                        lanes.begin() + static_cast<long>(b));
@@ -381,18 +392,10 @@ VehicleFarm::VehicleFarm(const VehicleProblem& problem, int threads)
 std::vector<VehicleMetrics> VehicleFarm::Run(const std::vector<VehicleGains>& gains,
                                              const std::vector<VehicleLane>& lanes) const {
   const Data& d = *data_;
-  std::string request;
-  if (Farming()) {
-    Writer w;
-    w.Put<unsigned char>(kLanes);
-    w.Put(d.registration->id);
-    w.Put<std::int32_t>(threads_);
-    w.Put<std::uint64_t>(gains.size());
-    for (const VehicleGains& g : gains)
-      for (const Gains& c : g.channel) w.PutGains(c);
-    w.PutAll(lanes);
-    request = std::move(w.Text());
-  }
+  std::string request = LaneRequest(*d.registration, threads_, gains, lanes,
+                                    [](Writer& w, const VehicleGains& g) {
+                                      for (const Gains& c : g.channel) w.PutGains(c);
+                                    });
   return Distribute<VehicleMetrics>(
       std::move(request), lanes.size(), [&](std::size_t a, std::size_t b) {
         const std::vector<VehicleLane> block(lanes.begin() + static_cast<long>(a),
