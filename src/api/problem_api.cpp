@@ -20,8 +20,6 @@
 namespace dobtc {
 namespace {
 
-/// Largest budget: a billion evaluations is decades of simulation; more is a typo (as tune's).
-constexpr long kMaxBudget = 1'000'000'000;
 
 /// The holdout draws asked for (-1: the CLI's default), checked against the problem's draws.
 int HoldoutDraws(int asked, bool has_draws) {

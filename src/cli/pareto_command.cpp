@@ -91,7 +91,7 @@ std::vector<SwitchFunction> ParseSwitches(const std::string& list, bool given) {
 int RunPareto(const ParetoArgs& a) {
   // Every input and the output directory are checked before the first rung runs.
   CheckParetoPoints(a.points, "--points");
-  const long budget = static_cast<long>(ParseInteger(a.budget, "--budget", 1, 1'000'000'000));
+  const long budget = static_cast<long>(ParseInteger(a.budget, "--budget", 1, kMaxBudget));
   CheckParetoBudget(a.points, budget, "--budget");
   const std::uint64_t seed =
       ParseInteger(a.seed, "--seed", 0, std::numeric_limits<std::uint64_t>::max());

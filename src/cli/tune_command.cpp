@@ -30,6 +30,7 @@
 #include "dobtc/objective.hpp"
 #include "dobtc/output_set.hpp"
 #include "dobtc/problem.hpp"
+#include "dobtc/problem_api.hpp"
 #include "dobtc/rollout_farm.hpp"
 #include "dobtc/tune_job.hpp"
 #include "dobtc/tuner.hpp"
@@ -46,9 +47,6 @@ std::string AlgorithmHelp() {
            std::string(n.help) + "\n";
   return out;
 }
-
-/// Largest --budget: a billion evaluations is decades of simulation; more is a typo.
-constexpr long kMaxBudget = 1'000'000'000;
 
 struct TuneArgs {
   std::string problem, algorithm = "pipeline", out, resume;

@@ -71,8 +71,6 @@ namespace {
 constexpr double kPollSeconds = 0.05;
 /// The least time between two calls of progress= [s] (the library reports about as often).
 constexpr double kProgressSeconds = 0.25;
-/// tune's and pareto's largest budget (the api layer's: a billion evaluations).
-constexpr long kMaxBudget = 1'000'000'000;
 
 py::object ToPython(const nlohmann::ordered_json& j) {
   switch (j.type()) {

@@ -104,6 +104,10 @@ struct CheckOutcome : RunOutcome {
   std::shared_ptr<const CheckedProblem> channel;
 };
 
+/// The largest budget of tune and pareto (the CLI's --budget, the module's budget=): a billion
+/// evaluations is decades of simulation; more is a typo.
+constexpr long kMaxBudget = 1'000'000'000;
+
 /// The most gain sets one Evaluate call takes (a batch of 10^4 channel points with 16 scenarios
 /// is about 0.1 GB of metrics; more is a loop of calls).
 constexpr std::size_t kMaxEvaluateBatch = 10'000;
