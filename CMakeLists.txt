@@ -132,6 +132,7 @@ add_library(dobtc_core
   src/core/vehicle_batch.cpp
   src/core/stability.cpp
   src/core/sampled_loop.cpp
+  src/core/simulation.cpp
 )
 target_include_directories(dobtc_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include/core> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

@@ -154,17 +154,7 @@ class ProblemParser {
 }  // namespace
 
 LoopSetup Problem::Setup() const {
-  LoopSetup setup;
-  setup.model = MakeChannelModel(params, channel, F);
-  if (Fplus) {  // a stated F+ replaces the pseudo-inverse (check C5 reports it)
-    setup.model.Fp1 = (*Fplus)[0];
-    setup.model.Fp2 = (*Fplus)[1];
-    setup.model.fplus_stated = true;
-  }
-  setup.reference = reference;
-  setup.sim = sim;
-  setup.sensors = sensors;
-  return setup;
+  return MakeLoopSetup(params, channel, F, Fplus, reference, sim, sensors);
 }
 
 std::vector<std::uint64_t> Problem::NoiseKeys() const {

@@ -3,7 +3,9 @@
 /// The settings of a sampled-data simulation (SPEC 5, problem section [simulation]) and the
 /// fixed part of a closed loop that every rollout of a batch shares.
 
+#include <array>
 #include <cmath>
+#include <optional>
 
 #include "dobtc/controller.hpp"
 #include "dobtc/model.hpp"
@@ -38,5 +40,15 @@ struct LoopSetup {
   SimulationOptions sim;
   SensorSpec sensors;  ///< SPEC 11; inactive (the default): the loop reads the true state
 };
+
+/// The closed loop of one decoupled channel (SPEC 8 [channel], or SPEC 10's [vehicle.<ch>]):
+/// MakeChannelModel(params, channel, F), whose F+ a stated `Fplus` replaces (fplus_stated: check
+/// C5 reports it; absent, the pseudo-inverse of F), with `reference`, `sim` and `sensors`
+/// (SPEC 11). The one formula of a channel problem's Setup() and a vehicle's ChannelSetup(c).
+LoopSetup MakeLoopSetup(const QuadrotorParameters& params, Channel channel,
+                        const std::array<double, 2>& F,
+                        const std::optional<std::array<double, 2>>& Fplus,
+                        const Reference& reference, const SimulationOptions& sim,
+                        const SensorSpec& sensors);
 
 }  // namespace dobtc
