@@ -133,6 +133,7 @@ add_library(dobtc_core
   src/core/stability.cpp
   src/core/sampled_loop.cpp
   src/core/simulation.cpp
+  src/core/vehicle_case.cpp
 )
 target_include_directories(dobtc_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include/core> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

@@ -232,6 +232,55 @@ TEST(VehicleProblemParse, ChannelViewIsTheDecoupledProblemOfEachChannel) {
   EXPECT_EQ(p.ChannelView(2).baseline.Gamma.size(), 2u);
 }
 
+TEST(VehicleProblemParse, ChannelSetupIsTheChannelViewsLoop) {
+  // The core's VehicleCase::ChannelSetup(c) (CheckVehicle's C1-C5, D1, D2) and io's
+  // ChannelView(c).Setup() are one formula (MakeLoopSetup): every field, with a stated F+, a
+  // sine reference, a model other than the paper's and a channel's sensors.
+  std::string text = Vehicle(kOneScenario + "[vehicle.yaw.sensors]\ndelay = 10\n"
+                                            "rate_cutoff = 150\nmatch_delay = true\n",
+                             "[model]\nm = 0.5\nIxx = 6e-3\n[simulation]\nh = 2e-4\nT = 2\n"
+                             "switch = \"sat\"\nphi = 0.02\n");
+  text.replace(text.find("[vehicle.roll]\n") + 15, 0,
+               "reference = { kind = \"sine\", offset = 0.05, amplitude = 0.1, frequency = 0.5 }\n");
+  text.replace(text.find("[vehicle.pitch]\n") + 16, 0, "Fplus = [1.6, 0.8]\nreference = -0.2\n");
+  const VehicleProblem p = ParseVehicleProblem(text, kSource);
+  ASSERT_TRUE(p.setup.channels[1].Fplus.has_value());
+  ASSERT_TRUE(p.setup.sensors[2].Active());
+  for (int c = 0; c < kVehicleChannels; ++c) {
+    SCOPED_TRACE(VehicleChannelName(c));
+    const LoopSetup a = p.ChannelSetup(c), b = p.ChannelView(c).Setup();
+    EXPECT_EQ(a.model.channel, b.model.channel);
+    EXPECT_EQ(a.model.a, b.model.a);
+    EXPECT_EQ(a.model.b, b.model.b);
+    EXPECT_EQ(a.model.F11, b.model.F11);
+    EXPECT_EQ(a.model.F21, b.model.F21);
+    EXPECT_EQ(a.model.Fp1, b.model.Fp1);
+    EXPECT_EQ(a.model.Fp2, b.model.Fp2);
+    EXPECT_EQ(a.model.fplus_stated, b.model.fplus_stated);
+    EXPECT_EQ(a.reference.kind, b.reference.kind);
+    EXPECT_EQ(a.reference.value, b.reference.value);
+    EXPECT_EQ(a.reference.offset, b.reference.offset);
+    EXPECT_EQ(a.reference.amplitude, b.reference.amplitude);
+    EXPECT_EQ(a.reference.frequency, b.reference.frequency);
+    EXPECT_EQ(a.sim.h, b.sim.h);
+    EXPECT_EQ(a.sim.T, b.sim.T);
+    EXPECT_EQ(a.sim.quadrature, b.sim.quadrature);
+    EXPECT_EQ(a.sim.window, b.sim.window);
+    EXPECT_EQ(a.sim.switch_function, b.sim.switch_function);
+    EXPECT_EQ(a.sim.phi, b.sim.phi);
+    EXPECT_EQ(a.sensors.angle_noise, b.sensors.angle_noise);
+    EXPECT_EQ(a.sensors.rate_noise, b.sensors.rate_noise);
+    EXPECT_EQ(a.sensors.rate_bias, b.sensors.rate_bias);
+    EXPECT_EQ(a.sensors.delay, b.sensors.delay);
+    EXPECT_EQ(a.sensors.rate_cutoff, b.sensors.rate_cutoff);
+    EXPECT_EQ(a.sensors.match_delay, b.sensors.match_delay);
+  }
+  EXPECT_TRUE(p.ChannelSetup(1).model.fplus_stated);
+  EXPECT_EQ(p.ChannelSetup(1).model.Fp1, 1.6);
+  EXPECT_EQ(p.ChannelSetup(2).sensors.delay, 10);
+  EXPECT_EQ(p.ChannelSetup(0).reference.kind, Reference::Kind::kSine);
+}
+
 TEST(VehicleProblemParse, AnyProblemTellsChannelAndVehicleFilesApart) {
   const AnyProblem v = ParseAnyProblem(Vehicle(kOneScenario), kSource);
   EXPECT_TRUE(std::holds_alternative<VehicleProblem>(v));

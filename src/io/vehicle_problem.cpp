@@ -11,7 +11,6 @@
 
 #include "dobtc/errors.hpp"
 #include "dobtc/metrics.hpp"
-#include "dobtc/noise.hpp"
 #include "problem_reader.hpp"
 
 namespace dobtc {
@@ -553,10 +552,6 @@ Problem VehicleProblem::ChannelView(int c) const {
   if (search[c]) p.search = *search[c];
   p.objective = objective.channel[c];
   return p;
-}
-
-std::vector<std::uint64_t> VehicleProblem::NoiseKeys() const {
-  return NoiseDrawKeys(noise, Draws());
 }
 
 VehicleProblem ParseVehicleProblem(const std::string& toml_text, const std::string& source) {

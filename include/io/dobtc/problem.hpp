@@ -76,7 +76,7 @@ struct Problem {
   NoiseDraws noise;    ///< [sensors] count, seed
 
   /// The closed loop this problem simulates (model with F+ as above, reference, options,
-  /// sensors): MakeLoopSetup (simulation.hpp).
+  /// sensors): MakeLoopSetup (simulation.hpp), as a vehicle channel's ChannelSetup.
   LoopSetup Setup() const;
   /// The noise draws' keys, r = 0..noise.count-1 (NoiseDrawKey); one key without sensors.
   std::vector<std::uint64_t> NoiseKeys() const;

@@ -43,6 +43,7 @@
 
 #include "dobtc/problem.hpp"
 #include "dobtc/vehicle.hpp"
+#include "dobtc/vehicle_case.hpp"
 
 namespace dobtc {
 
@@ -97,29 +98,18 @@ struct VehicleScenarioSpec {
 /// SplitMix64(spec.seed), so that two channels with the same ranges draw different values.
 std::vector<VehicleScenario> SampleVehicleScenarios(const VehicleScenarioSpec& spec);
 
-struct VehicleProblem {
+/// A vehicle problem file: the rollouts' part (VehicleCase: setup, plants, scenarios, noise
+/// draws, what the drivers vehicle_runs.hpp and vehicle_stability.hpp take) and the file's own.
+struct VehicleProblem : VehicleCase {
   std::string name;  ///< `name`, or the file's stem
   std::string path;  ///< the file it came from
-  VehicleSetup setup;         ///< model, rotors, channels, simulation
   VehicleParameters plant;    ///< [plant]: the simulated vehicle (nominal)
   std::optional<ParameterUncertainty> uncertainty;
-  std::vector<VehicleParameters> plants;  ///< {plant}, or the [uncertainty] draws
-  std::vector<VehicleScenarioSpec> scenario_specs;
-  std::vector<VehicleScenario> scenarios;  ///< the specs expanded, in order
+  std::vector<VehicleScenarioSpec> scenario_specs;  ///< expanded into `scenarios`
   VehicleGains baseline;
   /// [vehicle.<ch>.search]; absent = the channel keeps its gains in `tune`.
   std::array<std::optional<SearchSpace>, kVehicleChannels> search;
   VehicleObjective objective;
-  NoiseDraws noise;  ///< [vehicle.sensors] count, seed (SPEC 11: one draw is all four channels')
-
-  /// Noise draws per scenario and plant: noise.count with sensors, else 1.
-  std::size_t Draws() const {
-    return setup.HasSensors() ? static_cast<std::size_t>(noise.count) : 1;
-  }
-  /// The noise draws' keys, r = 0..Draws()-1 (NoiseDrawKey).
-  std::vector<std::uint64_t> NoiseKeys() const;
-  /// Rollouts one evaluation of a gain set runs: scenarios x plants x noise draws.
-  std::size_t RolloutCount() const { return scenarios.size() * plants.size() * Draws(); }
 
   /// Channel c as a SPEC 8 channel problem (the decoupled view `check` uses for C1-C5, D1,
   /// D2, D3 and `tune` for each channel's constraints): the model's parameters, c's F, F+,
