@@ -84,6 +84,7 @@ target_compile_options(dobtc_numerics INTERFACE -ffp-contract=off
 # header does not compile (tests/layering checks it).
 #   cluster the ranks of a run: MPI, or one rank without it; bytes only    (uses nothing)
 #   core    model, disturbances, quadratures, observer, controller, loop, batch, metrics, criteria
+#           and both kinds' drivers (rollout, stability; vehicle_runs, vehicle_stability)
 #   io      problem files, JSON forms, input and output files                  (uses core)
 #   tune    objective, search space, NLopt/Ceres stages, the rollout farm  (uses io, core, cluster)
 #   report  bench sections, gnuplot, machine facts, the check report            (uses tune, io, core)
@@ -134,6 +135,8 @@ add_library(dobtc_core
   src/core/sampled_loop.cpp
   src/core/simulation.cpp
   src/core/vehicle_case.cpp
+  src/core/vehicle_runs.cpp
+  src/core/vehicle_stability.cpp
 )
 target_include_directories(dobtc_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include/core> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
@@ -150,8 +153,6 @@ add_library(dobtc_io
   src/io/problem_reader.cpp
   src/io/vehicle_problem.cpp
   src/io/vehicle_json.cpp
-  src/io/vehicle_runs.cpp
-  src/io/vehicle_stability.cpp
 )
 target_include_directories(dobtc_io PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include/io> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

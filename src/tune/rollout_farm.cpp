@@ -375,7 +375,7 @@ VehicleFarm::VehicleFarm(const VehicleSetup& setup, const std::vector<VehiclePar
   data_ = std::move(d);
 }
 
-VehicleFarm::VehicleFarm(const VehicleProblem& problem, int threads)
+VehicleFarm::VehicleFarm(const VehicleCase& problem, int threads)
     : VehicleFarm(problem.setup, problem.plants, problem.scenarios, threads) {}
 
 std::vector<VehicleMetrics> VehicleFarm::Run(const std::vector<VehicleGains>& gains,

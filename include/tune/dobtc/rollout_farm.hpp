@@ -26,6 +26,7 @@
 #include "dobtc/batch.hpp"
 #include "dobtc/simulation.hpp"
 #include "dobtc/vehicle.hpp"
+#include "dobtc/vehicle_case.hpp"
 #include "dobtc/vehicle_rollout.hpp"
 #include "dobtc/vehicle_runs.hpp"
 
@@ -71,8 +72,8 @@ class VehicleFarm {
  public:
   VehicleFarm(const VehicleSetup& setup, const std::vector<VehicleParameters>& plants,
               const std::vector<VehicleScenario>& scenarios, int threads);
-  /// A farm of `problem`'s setup, plants and scenarios.
-  VehicleFarm(const VehicleProblem& problem, int threads);
+  /// A farm of `problem`'s setup, plants and scenarios (a VehicleProblem is a VehicleCase).
+  VehicleFarm(const VehicleCase& problem, int threads);
   /// SimulateVehicleLanes spread over the ranks: result[i] for lanes[i], the same bits.
   std::vector<VehicleMetrics> Run(const std::vector<VehicleGains>& gains,
                                   const std::vector<VehicleLane>& lanes) const;

@@ -20,7 +20,7 @@ VehicleLane LaneOf(std::size_t i, std::size_t S, std::size_t P,
 
 }  // namespace
 
-std::vector<VehicleLane> VehicleProblemLanes(const VehicleProblem& problem, std::size_t gains) {
+std::vector<VehicleLane> VehicleProblemLanes(const VehicleCase& problem, std::size_t gains) {
   const std::size_t S = problem.scenarios.size(), P = problem.plants.size();
   const std::vector<std::uint64_t> keys = problem.NoiseKeys();
   std::vector<VehicleLane> lanes;
@@ -30,7 +30,7 @@ std::vector<VehicleLane> VehicleProblemLanes(const VehicleProblem& problem, std:
   return lanes;
 }
 
-std::vector<VehicleMetrics> SimulateVehicleProblem(const VehicleProblem& problem,
+std::vector<VehicleMetrics> SimulateVehicleProblem(const VehicleCase& problem,
                                                    const std::vector<VehicleGains>& gains,
                                                    int threads) {
   return SimulateVehicleLanes(problem.setup, problem.plants, gains, problem.scenarios,
@@ -38,7 +38,7 @@ std::vector<VehicleMetrics> SimulateVehicleProblem(const VehicleProblem& problem
                               BatchOptions{threads, false});
 }
 
-void ForEachVehicleRollout(const VehicleProblem& problem, const std::vector<VehicleGains>& gains,
+void ForEachVehicleRollout(const VehicleCase& problem, const std::vector<VehicleGains>& gains,
                            int threads,
                            const std::function<void(std::size_t, const VehicleMetrics&)>& visit,
                            std::size_t chunk, const VehicleLaneRunner& run) {
@@ -62,7 +62,7 @@ void ForEachVehicleRollout(const VehicleProblem& problem, const std::vector<Vehi
   }
 }
 
-VehicleMetrics SimulateVehicleTrajectory(const VehicleProblem& problem, const VehicleGains& gains,
+VehicleMetrics SimulateVehicleTrajectory(const VehicleCase& problem, const VehicleGains& gains,
                                          std::size_t scenario, std::size_t plant,
                                          std::size_t noise, long stride,
                                          std::vector<VehicleTrajectoryPoint>* trajectory) {

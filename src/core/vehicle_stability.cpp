@@ -38,7 +38,7 @@ struct AttitudeSeen {
     }
     worst = std::max({worst, m.roll_max_abs, m.pitch_max_abs});
   }
-  Criterion Result(const VehicleProblem& problem) const {
+  Criterion Result(const VehicleCase& problem) const {
     using A = CriterionDetail::Attitude;
     Criterion c;
     c.id = CriterionId::kC6;
@@ -70,17 +70,17 @@ struct AttitudeSeen {
 }  // namespace
 
 Criterion VehicleAttitudeCriterion(const std::vector<VehicleMetrics>& rollouts,
-                                   const VehicleProblem& problem) {
+                                   const VehicleCase& problem) {
   AttitudeSeen seen;
   for (std::size_t i = 0; i < rollouts.size(); ++i) seen.Add(i, rollouts[i]);
   return seen.Result(problem);
 }
 
-VehicleStabilityReport CheckVehicle(const VehicleProblem& problem, const VehicleGains& gains,
+VehicleStabilityReport CheckVehicle(const VehicleCase& problem, const VehicleGains& gains,
                                     int threads, const VehicleLaneRunner& run) {
   VehicleStabilityReport r;
   for (int c = 0; c < kVehicleChannels; ++c)
-    r.channel[c] = CheckGains(problem.ChannelView(c).Setup(), gains.channel[c]);
+    r.channel[c] = CheckGains(problem.ChannelSetup(c), gains.channel[c]);
   // Streamed: a Monte Carlo check of a million rollouts holds one chunk's metrics at a time.
   AttitudeSeen seen;
   VehicleDrawAccumulator draws;

@@ -1,16 +1,16 @@
 #pragma once
 /// \file vehicle_stability.hpp
 /// `check` on a vehicle problem (SPEC 7, 10): per channel the criteria that need no simulation
-/// (C1-C5, D1, D2, from each channel's gains on its decoupled view, stability.hpp's code), and
-/// C6 (Assumption 3) on the vehicle's own trajectories over every scenario x plant, plus the
-/// rotor saturation share. (What the altitude reference means, h positive downwards, is the
-/// report layer's AltitudeReferenceNote, vehicle_notes.hpp.)
+/// (C1-C5, D1, D2, from each channel's gains on its decoupled loop VehicleCase::ChannelSetup,
+/// stability.hpp's code), and C6 (Assumption 3) on the vehicle's own trajectories over every
+/// scenario x plant, plus the rotor saturation share. (What the altitude reference means, h
+/// positive downwards, is the report layer's AltitudeReferenceNote, vehicle_notes.hpp.)
 
 #include <array>
 #include <string>
 
 #include "dobtc/stability.hpp"
-#include "dobtc/vehicle_problem.hpp"
+#include "dobtc/vehicle_case.hpp"
 #include "dobtc/vehicle_runs.hpp"
 
 namespace dobtc {
@@ -26,11 +26,11 @@ struct VehicleStabilityReport {
 /// -inf if a rollout diverged; detail: the rollouts, T, rotors, the first diverged scenario and
 /// plant, for the note, criterion_notes.hpp).
 Criterion VehicleAttitudeCriterion(const std::vector<VehicleMetrics>& rollouts,
-                                   const VehicleProblem& problem);
+                                   const VehicleCase& problem);
 
 /// The criteria of every channel and C6 over every rollout (streamed: ForEachVehicleRollout,
 /// through `run` when it is given: the rollouts spread over the ranks of a run).
-VehicleStabilityReport CheckVehicle(const VehicleProblem& problem, const VehicleGains& gains,
+VehicleStabilityReport CheckVehicle(const VehicleCase& problem, const VehicleGains& gains,
                                     int threads, const VehicleLaneRunner& run = {});
 
 }  // namespace dobtc

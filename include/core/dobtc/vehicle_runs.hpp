@@ -2,7 +2,8 @@
 /// \file vehicle_runs.hpp
 /// The rollouts a vehicle problem asks for (SPEC 10): every gain set x scenario x plant draw,
 /// on the vehicle kernel's batch path; one recorded trajectory; and the summary of a Monte
-/// Carlo draw over plants (mean, worst, the share that diverged or broke C6).
+/// Carlo draw over plants (mean, worst, the share that diverged or broke C6). They take the
+/// problem's rollout part, a VehicleCase (vehicle_case.hpp; io's VehicleProblem is one).
 
 #include <array>
 #include <cstddef>
@@ -10,7 +11,7 @@
 #include <vector>
 
 #include "dobtc/vehicle.hpp"
-#include "dobtc/vehicle_problem.hpp"
+#include "dobtc/vehicle_case.hpp"
 #include "dobtc/vehicle_rollout.hpp"
 
 namespace dobtc {
@@ -19,12 +20,12 @@ namespace dobtc {
 /// result[((g * S + s) * P + p) * R + r], with S = problem.scenarios.size(), P =
 /// problem.plants.size(), R = problem.Draws() (1 without sensors). Bit-identical for any
 /// `threads`.
-std::vector<VehicleMetrics> SimulateVehicleProblem(const VehicleProblem& problem,
+std::vector<VehicleMetrics> SimulateVehicleProblem(const VehicleCase& problem,
                                                    const std::vector<VehicleGains>& gains,
                                                    int threads);
 
 /// The lanes SimulateVehicleProblem runs for `gains` gain sets, in its order.
-std::vector<VehicleLane> VehicleProblemLanes(const VehicleProblem& problem, std::size_t gains);
+std::vector<VehicleLane> VehicleProblemLanes(const VehicleCase& problem, std::size_t gains);
 
 /// Runs lanes of a problem's setup, plants and scenarios with `gains` (SimulateVehicleLanes, or
 /// the same spread over the ranks of a run: rollout_farm.hpp); empty: SimulateVehicleLanes.
@@ -38,7 +39,7 @@ constexpr std::size_t kRolloutChunk = 1 << 14;
 /// to `visit(i, metrics)` (i: the index SimulateVehicleProblem's result would have), so that a
 /// Monte Carlo run of a million rollouts needs the memory of one chunk. The same numbers. Each
 /// chunk runs through `run` (a chunk is one batch of a rollout farm) when it is given.
-void ForEachVehicleRollout(const VehicleProblem& problem, const std::vector<VehicleGains>& gains,
+void ForEachVehicleRollout(const VehicleCase& problem, const std::vector<VehicleGains>& gains,
                            int threads,
                            const std::function<void(std::size_t, const VehicleMetrics&)>& visit,
                            std::size_t chunk = kRolloutChunk, const VehicleLaneRunner& run = {});
@@ -46,7 +47,7 @@ void ForEachVehicleRollout(const VehicleProblem& problem, const std::vector<Vehi
 /// Simulates scenario `scenario` on plant `plant` with noise draw `noise` (SPEC 11; 0 without
 /// sensors) and `gains`, recording every `stride`-th sample into `trajectory`; returns the
 /// rollout's metrics.
-VehicleMetrics SimulateVehicleTrajectory(const VehicleProblem& problem, const VehicleGains& gains,
+VehicleMetrics SimulateVehicleTrajectory(const VehicleCase& problem, const VehicleGains& gains,
                                          std::size_t scenario, std::size_t plant,
                                          std::size_t noise, long stride,
                                          std::vector<VehicleTrajectoryPoint>* trajectory);
