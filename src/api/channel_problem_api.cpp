@@ -43,19 +43,6 @@ class ChannelProblemApi : public ProblemApi {
     return ChannelSimulateJson(p_, g, Rollouts(g, threads));
   }
 
-  nlohmann::ordered_json Evaluate(const std::vector<nlohmann::json>& gains,
-                                  int threads) const override {
-    CheckEvaluateArgs(gains.size(), threads);
-    std::vector<Design> designs;
-    std::vector<nlohmann::ordered_json> forms;
-    for (const nlohmann::json& g : gains) {
-      designs.push_back({GainsOf(g)});
-      forms.push_back(GainsToOrderedJson(designs.back().front()));
-    }
-    const ObjectiveEvaluator ev(p_, threads);  // as tune's: normalised by the baseline
-    return EvaluationsJson(forms, ev.EvaluateMany(designs), ev.ConstraintNames());
-  }
-
   RunOutcome SimulateToFiles(const SimulateFiles& f, int threads) const override {
     const TrajectoryRequest& w = f.which;
     CheckIndex(w.plant, 1, "--plant", "only vehicle problems have plant draws");
@@ -122,6 +109,16 @@ class ChannelProblemApi : public ProblemApi {
     nlohmann::json j = LoadJsonFile(path, "gains file");
     GainsFromJson(j, path);  // checked here, so that errors name the file
     return j;
+  }
+
+ protected:
+  Design DesignOf(const nlohmann::json& gains, nlohmann::ordered_json* form) const override {
+    const Gains g = GainsOf(gains);
+    *form = GainsToOrderedJson(g);
+    return {g};
+  }
+  std::unique_ptr<PointEvaluator> Objective(int threads) const override {
+    return std::make_unique<ObjectiveEvaluator>(p_, threads);
   }
 
  private:

@@ -42,32 +42,6 @@ std::string StopReason(const StopCheck& stop) {
 
 namespace api_internal {
 
-nlohmann::ordered_json EvaluationsJson(const std::vector<nlohmann::ordered_json>& gains,
-                                       const std::vector<Evaluation>& evaluations,
-                                       const std::vector<std::string>& names) {
-  nlohmann::ordered_json out = nlohmann::ordered_json::array();
-  for (std::size_t i = 0; i < evaluations.size(); ++i) {
-    const Evaluation& e = evaluations[i];
-    nlohmann::ordered_json j;
-    j["gains"] = gains[i];
-    j["cost"] = JsonNumber(e.cost);
-    j["feasible"] = e.feasible;
-    j["max_violation"] = JsonNumber(e.max_violation);
-    j["constraints"] = nlohmann::ordered_json::object();
-    for (std::size_t k = 0; k < e.constraints.size() && k < names.size(); ++k)
-      j["constraints"][names[k]] = JsonNumber(e.constraints[k]);
-    out.push_back(std::move(j));
-  }
-  return out;
-}
-
-void CheckEvaluateArgs(std::size_t gain_sets, int threads) {
-  if (gain_sets < 1 || gain_sets > kMaxEvaluateBatch)
-    throw InputError("gains", 0, "", "must be 1.." + std::to_string(kMaxEvaluateBatch) +
-                                         " gain sets (got " + std::to_string(gain_sets) + ")");
-  if (threads < 1 || threads > 256) throw InputError("threads", 0, "", "must be in 1..256");
-}
-
 void CheckIndex(long index, std::size_t count, const std::string& key, const std::string& none) {
   if (index >= 0 && index < static_cast<long>(count)) return;
   throw InputError(key, 0, "", count == 1 && !none.empty()
@@ -97,6 +71,34 @@ void CheckSimulateOutputs(const std::string& json, const std::string& trajectory
 }
 
 }  // namespace api_internal
+
+nlohmann::ordered_json ProblemApi::Evaluate(const std::vector<nlohmann::json>& gains,
+                                           int threads) const {
+  if (gains.size() < 1 || gains.size() > kMaxEvaluateBatch)
+    throw InputError("gains", 0, "", "must be 1.." + std::to_string(kMaxEvaluateBatch) +
+                                         " gain sets (got " + std::to_string(gains.size()) + ")");
+  if (threads < 1 || threads > 256) throw InputError("threads", 0, "", "must be in 1..256");
+  std::vector<Design> designs;
+  std::vector<nlohmann::ordered_json> forms(gains.size());
+  for (std::size_t i = 0; i < gains.size(); ++i) designs.push_back(DesignOf(gains[i], &forms[i]));
+  const std::unique_ptr<PointEvaluator> objective = Objective(threads);
+  const std::vector<Evaluation> evaluations = objective->EvaluateMany(designs);
+  const std::vector<std::string>& names = objective->ConstraintNames();
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
+  for (std::size_t i = 0; i < evaluations.size(); ++i) {
+    const Evaluation& e = evaluations[i];
+    nlohmann::ordered_json j;
+    j["gains"] = forms[i];
+    j["cost"] = JsonNumber(e.cost);
+    j["feasible"] = e.feasible;
+    j["max_violation"] = JsonNumber(e.max_violation);
+    j["constraints"] = nlohmann::ordered_json::object();
+    for (std::size_t k = 0; k < e.constraints.size() && k < names.size(); ++k)
+      j["constraints"][names[k]] = JsonNumber(e.constraints[k]);
+    out.push_back(std::move(j));
+  }
+  return out;
+}
 
 nlohmann::ordered_json ProblemApi::Tune(const ProblemTuneOptions& o) const {
   const std::optional<Algorithm> algorithm = AlgorithmFromString(o.algorithm);

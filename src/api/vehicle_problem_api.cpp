@@ -41,21 +41,6 @@ class VehicleProblemApi : public ProblemApi {
     return SimulateVehicleJson(p_, GainsOf(gains), threads, farm.Runner());
   }
 
-  nlohmann::ordered_json Evaluate(const std::vector<nlohmann::json>& gains,
-                                  int threads) const override {
-    CheckEvaluateArgs(gains.size(), threads);
-    std::vector<Design> designs;
-    std::vector<nlohmann::ordered_json> forms;
-    for (const nlohmann::json& g : gains) {
-      const VehicleGains v = GainsOf(g);
-      designs.push_back(ToDesign(v));
-      forms.push_back(VehicleGainsToJson(v));
-    }
-    // As tune's (without --gains-from): normalised by the baseline, the rollouts over the ranks.
-    const VehicleObjectiveEvaluator ev(p_, p_.baseline, threads);
-    return EvaluationsJson(forms, ev.EvaluateMany(designs), ev.ConstraintNames());
-  }
-
   RunOutcome SimulateToFiles(const SimulateFiles& f, int threads) const override {
     const TrajectoryRequest& w = f.which;
     const VehicleGains g = f.gains.empty() ? p_.baseline : GainsOf(ReadGainsFile(f.gains));
@@ -178,6 +163,17 @@ class VehicleProblemApi : public ProblemApi {
                    VehicleChannelName(c).c_str(), own, VehicleChannelName(c).c_str(), file - 1);
   }
     return j;
+  }
+
+ protected:
+  Design DesignOf(const nlohmann::json& gains, nlohmann::ordered_json* form) const override {
+    const VehicleGains g = GainsOf(gains);
+    *form = VehicleGainsToJson(g);
+    return ToDesign(g);
+  }
+  /// As tune's without --gains-from: normalised by the baseline, the rollouts over the ranks.
+  std::unique_ptr<PointEvaluator> Objective(int threads) const override {
+    return std::make_unique<VehicleObjectiveEvaluator>(p_, p_.baseline, threads);
   }
 
  private:

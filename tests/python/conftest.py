@@ -28,3 +28,15 @@ def cli():
 def cli_json(cli, *args):
     """The JSON dobtc writes with --json - (parsed: JSON numbers are Python floats, bit for bit)."""
     return json.loads(cli(*args, "--json", "-").stdout)
+
+
+TIMES = {"wall_time_s", "elapsed_s"}
+
+
+def masked(tree):
+    """The tree without wall-clock times."""
+    if isinstance(tree, dict):
+        return {k: masked(v) for k, v in tree.items() if k not in TIMES}
+    if isinstance(tree, list):
+        return [masked(v) for v in tree]
+    return tree

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import dobtc
-from conftest import CHANNEL, SENSORS, VEHICLE
+from conftest import CHANNEL, SENSORS, VEHICLE, masked
 
 
 def test_the_module_says_its_version():
@@ -138,16 +138,6 @@ def test_pareto_returns_the_front():
 
 # ---- progress=: the library's reports as dicts, on the calling thread, a few times a second.
 
-TIMES = {"wall_time_s", "elapsed_s"}
-
-
-def masked(tree):
-    """The tree without wall-clock times."""
-    if isinstance(tree, dict):
-        return {k: masked(v) for k, v in tree.items() if k not in TIMES}
-    if isinstance(tree, list):
-        return [masked(v) for v in tree]
-    return tree
 
 
 class Recorder:

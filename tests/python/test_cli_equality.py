@@ -7,18 +7,8 @@ import os
 import pytest
 
 import dobtc
-from conftest import CHANNEL, SENSORS, VEHICLE, cli_json
+from conftest import CHANNEL, SENSORS, VEHICLE, cli_json, masked
 
-TIMES = {"wall_time_s", "elapsed_s"}
-
-
-def masked(tree):
-    """The tree without wall-clock times."""
-    if isinstance(tree, dict):
-        return {k: masked(v) for k, v in tree.items() if k not in TIMES}
-    if isinstance(tree, list):
-        return [masked(v) for v in tree]
-    return tree
 
 
 @pytest.mark.parametrize("problem", [CHANNEL, SENSORS, VEHICLE])

@@ -23,6 +23,8 @@
 #include <nlohmann/json.hpp>
 
 #include "dobtc/check_report.hpp"
+#include "dobtc/design.hpp"
+#include "dobtc/objective.hpp"
 #include "dobtc/pareto.hpp"
 #include "dobtc/tuner.hpp"
 #include "dobtc/vehicle_problem.hpp"
@@ -134,8 +136,7 @@ class ProblemApi {
   /// the search scores the same points with (summary.json's "baseline" and "tuned" costs).
   /// Normalised against the problem's own baseline, as tune without --gains-from. At most
   /// kMaxEvaluateBatch gain sets (a batch holds every rollout's metrics).
-  virtual nlohmann::ordered_json Evaluate(const std::vector<nlohmann::json>& gains,
-                                          int threads) const = 0;
+  nlohmann::ordered_json Evaluate(const std::vector<nlohmann::json>& gains, int threads) const;
   /// check --json of `gains` (null: the baseline): CheckReport's tree.
   nlohmann::ordered_json Check(const nlohmann::json& gains, int threads) const {
     return CheckReport(gains, threads).json;
@@ -165,6 +166,11 @@ class ProblemApi {
   nlohmann::ordered_json Pareto(const ProblemParetoOptions& options) const;
 
  protected:
+  /// The design of a gains argument (null: the baseline) and its --gains form.
+  virtual Design DesignOf(const nlohmann::json& gains, nlohmann::ordered_json* form) const = 0;
+  /// tune's objective on this problem (normalised by the baseline), over `threads` threads.
+  virtual std::unique_ptr<PointEvaluator> Objective(int threads) const = 0;
+
   ProblemApi(std::string path, std::string text, AnyProblem problem)
       : path_(std::move(path)), text_(std::move(text)), problem_(std::move(problem)) {}
   std::string path_, text_;
