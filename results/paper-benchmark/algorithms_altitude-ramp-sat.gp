@@ -1,5 +1,5 @@
 # Algorithms on altitude-ramp-sat
-# Rendered by dobtc: cd results/paper-benchmark && gnuplot algorithms_altitude-ramp-sat.gp
+# Rendered by dobtc: cd /tmp/bench-new && gnuplot algorithms_altitude-ramp-sat.gp
 set terminal pngcairo size 800,500 font 'Sans,9' noenhanced
 set output 'algorithms_altitude-ramp-sat.png.tmp'
 set title 'Best feasible cost vs evaluations: altitude-ramp-sat'

@@ -1,5 +1,5 @@
 # Algorithms on roll-parabolic-sat
-# Rendered by dobtc: cd results/paper-benchmark && gnuplot algorithms_roll-parabolic-sat.gp
+# Rendered by dobtc: cd /tmp/bench-new && gnuplot algorithms_roll-parabolic-sat.gp
 set terminal pngcairo size 800,500 font 'Sans,9' noenhanced
 set output 'algorithms_roll-parabolic-sat.png.tmp'
 set title 'Best feasible cost vs evaluations: roll-parabolic-sat'

@@ -1,5 +1,5 @@
 # Algorithms on yaw-chirp-sgn
-# Rendered by dobtc: cd results/paper-benchmark && gnuplot algorithms_yaw-chirp-sgn.gp
+# Rendered by dobtc: cd /tmp/bench-new && gnuplot algorithms_yaw-chirp-sgn.gp
 set terminal pngcairo size 800,500 font 'Sans,9' noenhanced
 set output 'algorithms_yaw-chirp-sgn.png.tmp'
 set title 'Best feasible cost vs evaluations: yaw-chirp-sgn'

@@ -1,5 +1,5 @@
 # Time per step against the horizon N: O(1) vs naive Simpson
-# Rendered by dobtc: cd results/paper-benchmark && gnuplot kernel_horizon.gp
+# Rendered by dobtc: cd /tmp/bench-new && gnuplot kernel_horizon.gp
 set terminal pngcairo size 800,500 font 'Sans,9' noenhanced
 set output 'kernel_horizon.png.tmp'
 set title 'Time per channel-step against the horizon N'

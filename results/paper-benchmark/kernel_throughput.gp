@@ -1,5 +1,5 @@
 # Kernel throughput: scalar vs batch, 1 and 2 threads
-# Rendered by dobtc: cd results/paper-benchmark && gnuplot kernel_throughput.gp
+# Rendered by dobtc: cd /tmp/bench-new && gnuplot kernel_throughput.gp
 set terminal pngcairo size 800,500 font 'Sans,9' noenhanced
 set output 'kernel_throughput.png.tmp'
 set title 'Kernel throughput (roll, parabolic, sgn, q = 2, simpson, T = 10 s)'

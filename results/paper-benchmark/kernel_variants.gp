@@ -1,5 +1,5 @@
 # Cost per step against the observer order and the quadrature
-# Rendered by dobtc: cd results/paper-benchmark && gnuplot kernel_variants.gp
+# Rendered by dobtc: cd /tmp/bench-new && gnuplot kernel_variants.gp
 set terminal pngcairo size 800,500 font 'Sans,9' noenhanced
 set output 'kernel_variants.png.tmp'
 set title 'ns per channel-step: observer order q (simpson) and quadrature (q = 2)'

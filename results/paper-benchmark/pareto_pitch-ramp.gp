@@ -1,5 +1,5 @@
 # pitch-ramp: objective against tv_per_s, sgn vs sat vs tanh
-# Rendered by dobtc: cd results/paper-benchmark && gnuplot pareto_pitch-ramp.gp
+# Rendered by dobtc: cd /tmp/bench-new && gnuplot pareto_pitch-ramp.gp
 set terminal pngcairo size 900,520 font 'Sans,9' noenhanced
 set output 'pareto_pitch-ramp.png.tmp'
 set title 'pitch-ramp: objective against tv_per_s, sgn vs sat vs tanh'

@@ -1,5 +1,5 @@
 # roll-parabolic: objective against tv_per_s, sgn vs sat vs tanh
-# Rendered by dobtc: cd results/paper-benchmark && gnuplot pareto_roll-parabolic.gp
+# Rendered by dobtc: cd /tmp/bench-new && gnuplot pareto_roll-parabolic.gp
 set terminal pngcairo size 900,520 font 'Sans,9' noenhanced
 set output 'pareto_roll-parabolic.png.tmp'
 set title 'roll-parabolic: objective against tv_per_s, sgn vs sat vs tanh'

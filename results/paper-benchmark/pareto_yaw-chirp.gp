@@ -1,5 +1,5 @@
 # yaw-chirp: objective against tv_per_s, sgn vs sat vs tanh
-# Rendered by dobtc: cd results/paper-benchmark && gnuplot pareto_yaw-chirp.gp
+# Rendered by dobtc: cd /tmp/bench-new && gnuplot pareto_yaw-chirp.gp
 set terminal pngcairo size 900,520 font 'Sans,9' noenhanced
 set output 'pareto_yaw-chirp.png.tmp'
 set title 'yaw-chirp: objective against tv_per_s, sgn vs sat vs tanh'

@@ -1,5 +1,5 @@
 # Relative change of est_rms against simpson
-# Rendered by dobtc: cd results/paper-benchmark && gnuplot quadrature_change.gp
+# Rendered by dobtc: cd /tmp/bench-new && gnuplot quadrature_change.gp
 set terminal pngcairo size 800,500 font 'Sans,9' noenhanced
 set output 'quadrature_change.png.tmp'
 set style data histograms

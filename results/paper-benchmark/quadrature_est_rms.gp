@@ -1,5 +1,5 @@
 # est_rms per quadrature, family and channel
-# Rendered by dobtc: cd results/paper-benchmark && gnuplot quadrature_est_rms.gp
+# Rendered by dobtc: cd /tmp/bench-new && gnuplot quadrature_est_rms.gp
 set terminal pngcairo size 800,500 font 'Sans,9' noenhanced
 set output 'quadrature_est_rms.png.tmp'
 set style data histograms

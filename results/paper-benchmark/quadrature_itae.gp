@@ -1,5 +1,5 @@
 # ITAE per quadrature, family and channel
-# Rendered by dobtc: cd results/paper-benchmark && gnuplot quadrature_itae.gp
+# Rendered by dobtc: cd /tmp/bench-new && gnuplot quadrature_itae.gp
 set terminal pngcairo size 800,500 font 'Sans,9' noenhanced
 set output 'quadrature_itae.png.tmp'
 set style data histograms

@@ -1,5 +1,5 @@
 # Altitude, chirp disturbance (cf. paper Figs. 27, 33, 28-29)
-# Rendered by dobtc: cd results/paper-benchmark && gnuplot repro-altitude-chirp.gp
+# Rendered by dobtc: cd /tmp/bench-new && gnuplot repro-altitude-chirp.gp
 set terminal pngcairo size 800,760 font 'Sans,9' noenhanced
 set output 'repro-altitude-chirp.png.tmp'
 set datafile separator ','

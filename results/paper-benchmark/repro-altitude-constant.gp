@@ -1,5 +1,5 @@
 # Altitude, constant disturbance (cf. paper Figs. 27, 30, 28-29)
-# Rendered by dobtc: cd results/paper-benchmark && gnuplot repro-altitude-constant.gp
+# Rendered by dobtc: cd /tmp/bench-new && gnuplot repro-altitude-constant.gp
 set terminal pngcairo size 800,760 font 'Sans,9' noenhanced
 set output 'repro-altitude-constant.png.tmp'
 set datafile separator ','

@@ -1,5 +1,5 @@
 # Altitude, parabolic disturbance (cf. paper Figs. 27, 32, 28-29)
-# Rendered by dobtc: cd results/paper-benchmark && gnuplot repro-altitude-parabolic.gp
+# Rendered by dobtc: cd /tmp/bench-new && gnuplot repro-altitude-parabolic.gp
 set terminal pngcairo size 800,760 font 'Sans,9' noenhanced
 set output 'repro-altitude-parabolic.png.tmp'
 set datafile separator ','

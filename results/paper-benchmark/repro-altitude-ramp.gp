@@ -1,5 +1,5 @@
 # Altitude, ramp disturbance (cf. paper Figs. 27, 31, 28-29)
-# Rendered by dobtc: cd results/paper-benchmark && gnuplot repro-altitude-ramp.gp
+# Rendered by dobtc: cd /tmp/bench-new && gnuplot repro-altitude-ramp.gp
 set terminal pngcairo size 800,760 font 'Sans,9' noenhanced
 set output 'repro-altitude-ramp.png.tmp'
 set datafile separator ','

@@ -1,5 +1,5 @@
 # Pitch, chirp disturbance (cf. paper Figs. 13, 19, 14-15)
-# Rendered by dobtc: cd results/paper-benchmark && gnuplot repro-pitch-chirp.gp
+# Rendered by dobtc: cd /tmp/bench-new && gnuplot repro-pitch-chirp.gp
 set terminal pngcairo size 800,760 font 'Sans,9' noenhanced
 set output 'repro-pitch-chirp.png.tmp'
 set datafile separator ','

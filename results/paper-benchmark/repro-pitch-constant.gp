@@ -1,5 +1,5 @@
 # Pitch, constant disturbance (cf. paper Figs. 13, 16, 14-15)
-# Rendered by dobtc: cd results/paper-benchmark && gnuplot repro-pitch-constant.gp
+# Rendered by dobtc: cd /tmp/bench-new && gnuplot repro-pitch-constant.gp
 set terminal pngcairo size 800,760 font 'Sans,9' noenhanced
 set output 'repro-pitch-constant.png.tmp'
 set datafile separator ','

@@ -1,5 +1,5 @@
 # Pitch, parabolic disturbance (cf. paper Figs. 13, 18, 14-15)
-# Rendered by dobtc: cd results/paper-benchmark && gnuplot repro-pitch-parabolic.gp
+# Rendered by dobtc: cd /tmp/bench-new && gnuplot repro-pitch-parabolic.gp
 set terminal pngcairo size 800,760 font 'Sans,9' noenhanced
 set output 'repro-pitch-parabolic.png.tmp'
 set datafile separator ','

@@ -1,5 +1,5 @@
 # Pitch, ramp disturbance (cf. paper Figs. 13, 17, 14-15)
-# Rendered by dobtc: cd results/paper-benchmark && gnuplot repro-pitch-ramp.gp
+# Rendered by dobtc: cd /tmp/bench-new && gnuplot repro-pitch-ramp.gp
 set terminal pngcairo size 800,760 font 'Sans,9' noenhanced
 set output 'repro-pitch-ramp.png.tmp'
 set datafile separator ','

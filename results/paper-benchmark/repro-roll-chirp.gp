@@ -1,5 +1,5 @@
 # Roll, chirp disturbance (cf. paper Figs. 6, 12, 7-8)
-# Rendered by dobtc: cd results/paper-benchmark && gnuplot repro-roll-chirp.gp
+# Rendered by dobtc: cd /tmp/bench-new && gnuplot repro-roll-chirp.gp
 set terminal pngcairo size 800,760 font 'Sans,9' noenhanced
 set output 'repro-roll-chirp.png.tmp'
 set datafile separator ','

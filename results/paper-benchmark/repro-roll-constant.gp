@@ -1,5 +1,5 @@
 # Roll, constant disturbance (cf. paper Figs. 6, 9, 7-8)
-# Rendered by dobtc: cd results/paper-benchmark && gnuplot repro-roll-constant.gp
+# Rendered by dobtc: cd /tmp/bench-new && gnuplot repro-roll-constant.gp
 set terminal pngcairo size 800,760 font 'Sans,9' noenhanced
 set output 'repro-roll-constant.png.tmp'
 set datafile separator ','

@@ -1,5 +1,5 @@
 # Roll, parabolic disturbance (cf. paper Figs. 6, 11, 7-8)
-# Rendered by dobtc: cd results/paper-benchmark && gnuplot repro-roll-parabolic.gp
+# Rendered by dobtc: cd /tmp/bench-new && gnuplot repro-roll-parabolic.gp
 set terminal pngcairo size 800,760 font 'Sans,9' noenhanced
 set output 'repro-roll-parabolic.png.tmp'
 set datafile separator ','

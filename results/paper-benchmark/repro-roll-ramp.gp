@@ -1,5 +1,5 @@
 # Roll, ramp disturbance (cf. paper Figs. 6, 10, 7-8)
-# Rendered by dobtc: cd results/paper-benchmark && gnuplot repro-roll-ramp.gp
+# Rendered by dobtc: cd /tmp/bench-new && gnuplot repro-roll-ramp.gp
 set terminal pngcairo size 800,760 font 'Sans,9' noenhanced
 set output 'repro-roll-ramp.png.tmp'
 set datafile separator ','

@@ -1,5 +1,5 @@
 # Yaw, chirp disturbance (cf. paper Figs. 20, 26, 21-22)
-# Rendered by dobtc: cd results/paper-benchmark && gnuplot repro-yaw-chirp.gp
+# Rendered by dobtc: cd /tmp/bench-new && gnuplot repro-yaw-chirp.gp
 set terminal pngcairo size 800,760 font 'Sans,9' noenhanced
 set output 'repro-yaw-chirp.png.tmp'
 set datafile separator ','

@@ -1,5 +1,5 @@
 # Yaw, constant disturbance (cf. paper Figs. 20, 23, 21-22)
-# Rendered by dobtc: cd results/paper-benchmark && gnuplot repro-yaw-constant.gp
+# Rendered by dobtc: cd /tmp/bench-new && gnuplot repro-yaw-constant.gp
 set terminal pngcairo size 800,760 font 'Sans,9' noenhanced
 set output 'repro-yaw-constant.png.tmp'
 set datafile separator ','

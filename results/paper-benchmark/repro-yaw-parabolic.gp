@@ -1,5 +1,5 @@
 # Yaw, parabolic disturbance (cf. paper Figs. 20, 25, 21-22)
-# Rendered by dobtc: cd results/paper-benchmark && gnuplot repro-yaw-parabolic.gp
+# Rendered by dobtc: cd /tmp/bench-new && gnuplot repro-yaw-parabolic.gp
 set terminal pngcairo size 800,760 font 'Sans,9' noenhanced
 set output 'repro-yaw-parabolic.png.tmp'
 set datafile separator ','

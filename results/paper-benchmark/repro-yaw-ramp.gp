@@ -1,5 +1,5 @@
 # Yaw, ramp disturbance (cf. paper Figs. 20, 24, 21-22)
-# Rendered by dobtc: cd results/paper-benchmark && gnuplot repro-yaw-ramp.gp
+# Rendered by dobtc: cd /tmp/bench-new && gnuplot repro-yaw-ramp.gp
 set terminal pngcairo size 800,760 font 'Sans,9' noenhanced
 set output 'repro-yaw-ramp.png.tmp'
 set datafile separator ','

@@ -1,5 +1,5 @@
 # Tuning convergence: pitch
-# Rendered by dobtc: cd results/paper-benchmark && gnuplot tuning_convergence_pitch.gp
+# Rendered by dobtc: cd /tmp/bench-new && gnuplot tuning_convergence_pitch.gp
 set terminal pngcairo size 800,500 font 'Sans,9' noenhanced
 set output 'tuning_convergence_pitch.png.tmp'
 set title 'Tuning convergence: pitch (pipeline, seed 1, budget 3000)'

@@ -1,5 +1,5 @@
 # Tuning convergence: yaw
-# Rendered by dobtc: cd results/paper-benchmark && gnuplot tuning_convergence_yaw.gp
+# Rendered by dobtc: cd /tmp/bench-new && gnuplot tuning_convergence_yaw.gp
 set terminal pngcairo size 800,500 font 'Sans,9' noenhanced
 set output 'tuning_convergence_yaw.png.tmp'
 set title 'Tuning convergence: yaw (pipeline, seed 1, budget 3000)'

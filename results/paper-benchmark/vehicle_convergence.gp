@@ -1,5 +1,5 @@
 # Vehicle tuning convergence
-# Rendered by dobtc: cd results/paper-benchmark && gnuplot vehicle_convergence.gp
+# Rendered by dobtc: cd /tmp/bench-new && gnuplot vehicle_convergence.gp
 set terminal pngcairo size 800,400 font 'Sans,9' noenhanced
 set output 'vehicle_convergence.png.tmp'
 set title 'Vehicle tuning: vehicle-robust-hover-turn (pipeline, seed 1, budget 600)'

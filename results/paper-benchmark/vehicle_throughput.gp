@@ -1,5 +1,5 @@
 # Vehicle kernel throughput: scalar vs batch, 1 and 2 threads
-# Rendered by dobtc: cd results/paper-benchmark && gnuplot vehicle_throughput.gp
+# Rendered by dobtc: cd /tmp/bench-new && gnuplot vehicle_throughput.gp
 set terminal pngcairo size 800,450 font 'Sans,9' noenhanced
 set output 'vehicle_throughput.png.tmp'
 set title 'Vehicle kernel (hover-turn, T = 2 s); channel batch / 4 = four channel-steps per vehicle-step'

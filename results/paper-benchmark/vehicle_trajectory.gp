@@ -1,5 +1,5 @@
 # The paper's gains on the vehicle vs decoupled
-# Rendered by dobtc: cd results/paper-benchmark && gnuplot vehicle_trajectory.gp
+# Rendered by dobtc: cd /tmp/bench-new && gnuplot vehicle_trajectory.gp
 set terminal pngcairo size 900,900 font 'Sans,9' noenhanced
 set output 'vehicle_trajectory.png.tmp'
 set multiplot layout 3,1 title 'paper-parabolic-sat: the paper''s gains on the vehicle (solid) vs decoupled (dashed)'
