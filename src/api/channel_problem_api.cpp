@@ -2,8 +2,6 @@
 
 #include <cstdint>
 
-#include <iostream>
-
 #include "problem_kinds.hpp"
 #include "terminal_tables.hpp"
 #include "trajectory_csv.hpp"

@@ -20,6 +20,9 @@
 namespace dobtc {
 namespace {
 
+void CheckThreads(int threads) {
+  if (threads < 1 || threads > 256) throw InputError("threads", 0, "", "must be in 1..256");
+}
 
 /// The holdout draws asked for (-1: the CLI's default), checked against the problem's draws.
 int HoldoutDraws(int asked, bool has_draws) {
@@ -77,7 +80,7 @@ nlohmann::ordered_json ProblemApi::Evaluate(const std::vector<nlohmann::json>& g
   if (gains.size() < 1 || gains.size() > kMaxEvaluateBatch)
     throw InputError("gains", 0, "", "must be 1.." + std::to_string(kMaxEvaluateBatch) +
                                          " gain sets (got " + std::to_string(gains.size()) + ")");
-  if (threads < 1 || threads > 256) throw InputError("threads", 0, "", "must be in 1..256");
+  CheckThreads(threads);
   std::vector<Design> designs;
   std::vector<nlohmann::ordered_json> forms(gains.size());
   for (std::size_t i = 0; i < gains.size(); ++i) designs.push_back(DesignOf(gains[i], &forms[i]));
@@ -107,8 +110,7 @@ nlohmann::ordered_json ProblemApi::Tune(const ProblemTuneOptions& o) const {
                                              AlgorithmNames() + ")");
   if (o.budget < 1 || o.budget > kMaxBudget)
     throw InputError("budget", 0, "", "must be an integer in 1.." + std::to_string(kMaxBudget));
-  if (o.threads < 1 || o.threads > 256)
-    throw InputError("threads", 0, "", "must be in 1..256");
+  CheckThreads(o.threads);
   TuneOptions opt;
   opt.algorithm = *algorithm;
   opt.budget = o.budget;
@@ -149,8 +151,7 @@ nlohmann::ordered_json ProblemApi::Pareto(const ProblemParetoOptions& o) const {
   if (o.budget < 1 || o.budget > kMaxBudget)
     throw InputError("budget", 0, "", "must be an integer in 1.." + std::to_string(kMaxBudget));
   CheckParetoBudget(o.points, o.budget, "budget");
-  if (o.threads < 1 || o.threads > 256)
-    throw InputError("threads", 0, "", "must be in 1..256");
+  CheckThreads(o.threads);
   const std::unique_ptr<FrontKind> kind = MakeFrontKind(problem_, o.metric, o.threads, "metric");
   const int holdout = HoldoutDraws(o.holdout, kind->HasHoldoutDraws());
   ParetoOptions p;

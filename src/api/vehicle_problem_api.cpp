@@ -142,26 +142,27 @@ class VehicleProblemApi : public ProblemApi {
   nlohmann::json ReadGainsFile(const std::string& gains_file) const override {
     nlohmann::json j = LoadJsonFile(gains_file, "gains file");
     const VehicleGains g = VehicleGainsFromJson(j, gains_file, p_.baseline);
-  // A file may give some channels only, or another observer order: it is not refused (the
-  // library reads partial files on purpose), but the run says what it then simulates.
-  std::string kept;
-  for (int c = 0; c < kVehicleChannels; ++c)
-    if (!j.contains(VehicleChannelName(c))) kept += (kept.empty() ? "" : ", ") + VehicleChannelName(c);
-  if (!kept.empty())
-    std::fprintf(stderr,
-                 "dobtc: note: %s gives no %s gains: those channels keep the problem's "
-                 "[vehicle.<channel>.gains]\n",
-                 InputError::OneLine(gains_file).c_str(), kept.c_str());
-  for (int c = 0; c < kVehicleChannels; ++c) {
-    const std::size_t file = g.channel[c].Gamma.size();
-    const std::size_t own = p_.baseline.channel[c].Gamma.size();
-    if (file != own)
+    // A file may give some channels only, or another observer order: it is not refused (the
+    // library reads partial files on purpose), but the run says what it then simulates.
+    std::string kept;
+    for (int c = 0; c < kVehicleChannels; ++c)
+      if (!j.contains(VehicleChannelName(c)))
+        kept += (kept.empty() ? "" : ", ") + VehicleChannelName(c);
+    if (!kept.empty())
       std::fprintf(stderr,
-                   "dobtc: note: %s: %s.Gamma has %zu entries, the problem's [vehicle.%s.gains] "
-                   "%zu: the %s observer runs at the file's order q = %zu\n",
-                   InputError::OneLine(gains_file).c_str(), VehicleChannelName(c).c_str(), file,
-                   VehicleChannelName(c).c_str(), own, VehicleChannelName(c).c_str(), file - 1);
-  }
+                   "dobtc: note: %s gives no %s gains: those channels keep the problem's "
+                   "[vehicle.<channel>.gains]\n",
+                   InputError::OneLine(gains_file).c_str(), kept.c_str());
+    for (int c = 0; c < kVehicleChannels; ++c) {
+      const std::size_t file = g.channel[c].Gamma.size();
+      const std::size_t own = p_.baseline.channel[c].Gamma.size();
+      if (file != own)
+        std::fprintf(stderr,
+                     "dobtc: note: %s: %s.Gamma has %zu entries, the problem's [vehicle.%s.gains] "
+                     "%zu: the %s observer runs at the file's order q = %zu\n",
+                     InputError::OneLine(gains_file).c_str(), VehicleChannelName(c).c_str(), file,
+                     VehicleChannelName(c).c_str(), own, VehicleChannelName(c).c_str(), file - 1);
+    }
     return j;
   }
 

@@ -99,12 +99,8 @@ def test_a_raising_progress_callback_stops_the_tune_and_propagates(tmp_path):
     p = dobtc.load(VEHICLE)
     progress, calls = raising_after(2)
     start = time.monotonic()
-    try:
+    with pytest.raises(Stop, match="^after 2$"):
         p.tune(budget=1_000_000, seed=1, progress=progress, out=str(tmp_path / "run"))
-    except Stop as e:
-        assert str(e) == "after 2"
-    else:
-        raise AssertionError("no Stop")
     assert time.monotonic() - start < 30
     assert len(calls) == 2  # never called again once it raised
     # The stopped run's files are written as for Ctrl-C, naming the exception.
@@ -120,12 +116,8 @@ def test_a_raising_progress_callback_stops_the_pareto_ladder_and_propagates():
     p = dobtc.load(CHANNEL)
     progress, calls = raising_after(1)
     start = time.monotonic()
-    try:
+    with pytest.raises(Stop):
         p.pareto(points=8, budget=1_000_000, progress=progress)
-    except Stop:
-        pass
-    else:
-        raise AssertionError("no Stop")
     assert time.monotonic() - start < 30
     assert len(calls) == 1
 
@@ -137,12 +129,8 @@ def test_a_raising_progress_callback_on_a_short_run_propagates():
     def progress(report):
         raise Stop("short")
 
-    try:
+    with pytest.raises(Stop):
         p.tune(budget=30, seed=1, progress=progress)
-    except Stop:
-        pass
-    else:
-        raise AssertionError("no Stop")
 
 
 def test_keyboard_interrupt_from_the_progress_callback_is_ctrl_c():
